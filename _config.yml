@@ -1,0 +1,67 @@
+# Jupyter Book 1.x configuration. The book's root is the repository root.
+# Reference: https://jupyterbook.org/en/stable/customize/config.html
+title: "Reinforcement Learning — an executable course book"
+author: "the rlnotes authors. Based on IKT-441 Lecture 2, Reinforcement Learning, by Per-Arne Andersen"
+copyright: "2026"
+logo: ""
+
+# Only build the pages listed in _toc.yml, and never look into tooling folders.
+only_build_toc_files: true
+exclude_patterns:
+  - .venv/**
+  - node_modules/**
+  - _build/**
+  - "**/.ipynb_checkpoints"
+  # hidden folders are read even with only_build_toc_files, so exclude them
+  - ".*/**"
+  - .pytest_cache/**
+  - .ruff_cache/**
+  - README.md
+  - tests/**
+  - src/**
+  - .ci/**
+  - scripts/**
+
+# Notebooks are stored with their outputs (refresh them with `make execute`);
+# the book build never executes code.
+execute:
+  execute_notebooks: "off"
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - colon_fence
+    - deflist
+    - dollarmath
+
+bibtex_bibfiles:
+  - references.bib
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+  use_edit_page_button: false
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  thebe: false
+
+sphinx:
+  extra_extensions:
+    - sphinx_proof
+    - sphinx_exercise
+  config:
+    bibtex_reference_style: author_year
+    # One place for the book's LaTeX macros (used by notebooks and pages).
+    mathjax3_config:
+      tex:
+        macros:
+          E: "\\mathbb{E}"
+          P: "\\mathbb{P}"
+          R: "\\mathcal{R}"
+          S: "\\mathcal{S}"
+          A: "\\mathcal{A}"
+          argmax: "\\operatorname*{arg\\,max}"
+          argmin: "\\operatorname*{arg\\,min}"

@@ -1,0 +1,8 @@
+# Table of contents (jb-book format). Paths are relative to the repo root,
+# without file extension.
+format: jb-book
+root: book/index
+chapters:
+  - file: book/01_markov_processes
+  - file: book/02_markov_reward_processes
+  - file: book/references

@@ -1,0 +1,74 @@
+"""Check (or fix) that the stored notebooks in book/ are clean and reproducible.
+
+Checked for every notebook:
+
+* the kernelspec is the canonical ``python3`` one (so the project's venv kernel
+  is used by ``make execute`` and nbval);
+* no cell stores execution timing metadata (``metadata.execution``);
+* every cell has an ``id`` (nbformat >= 4.5 would otherwise invent random ones);
+* code cells were run top to bottom in one session (execution counts 1, 2, ...).
+
+``--fix`` rewrites the kernelspec and drops timing metadata; it is run by
+``make execute`` right after the notebooks are re-executed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import nbformat
+
+KERNELSPEC = {
+    "display_name": "Python 3 (ipykernel)",
+    "language": "python",
+    "name": "python3",
+}
+
+
+def problems(nb: nbformat.NotebookNode) -> list[str]:
+    found = []
+    if dict(nb.metadata.get("kernelspec", {})) != KERNELSPEC:
+        found.append(f"kernelspec is {dict(nb.metadata.get('kernelspec', {}))}")
+    expected = 1
+    for i, cell in enumerate(nb.cells):
+        if "id" not in cell:
+            found.append(f"cell {i} has no id")
+        if "execution" in cell.get("metadata", {}):
+            found.append(f"cell {i} stores execution timing metadata")
+        if cell.cell_type == "code" and cell.source.strip():
+            if cell.execution_count != expected:
+                found.append(
+                    f"cell {i} has execution_count {cell.execution_count}, "
+                    f"expected {expected} (run `make execute`)"
+                )
+            expected += 1
+    return found
+
+
+def fix(nb: nbformat.NotebookNode) -> None:
+    nb.metadata["kernelspec"] = dict(KERNELSPEC)
+    for cell in nb.cells:
+        cell.get("metadata", {}).pop("execution", None)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("notebooks", nargs="+", type=Path)
+    parser.add_argument("--fix", action="store_true", help="normalise in place")
+    args = parser.parse_args(argv)
+    status = 0
+    for path in args.notebooks:
+        nb = nbformat.read(path, as_version=4)
+        if args.fix:
+            fix(nb)
+            nbformat.write(nb, path)
+        for problem in problems(nb):
+            print(f"{path}: {problem}")
+            status = 1
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
