@@ -1,0 +1,111 @@
+"""Policies of a tabular MDP as (S, A) arrays of probabilities ``pi[s, a] = pi(a|s)``.
+
+A deterministic policy is the special case of one-hot rows. Every function here returns
+a read-only array; ``check_policy`` is the validation every consumer goes through.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from . import _checks
+from .models import MDP, q_from_v
+
+
+def _mdp(mdp) -> MDP:
+    if not isinstance(mdp, MDP):
+        raise TypeError(f"expected an MDP, got {type(mdp).__name__}")
+    return mdp
+
+
+def check_policy(mdp: MDP, policy) -> np.ndarray:
+    """``policy`` as a read-only (S, A) array, checked to be a policy of ``mdp``.
+
+    Each row must be a probability distribution over actions, with zero probability
+    on actions that are not allowed in that state.
+    """
+    _mdp(mdp)
+    pi = _checks.real_array("policy", policy, (mdp.n_states, mdp.n_actions))
+    _checks.stochastic_rows("policy", pi, lambda i: repr(mdp.states[i[0]]))
+    bad = (pi > 0) & ~mdp.allowed
+    if bad.any():
+        s, a = np.argwhere(bad)[0]
+        raise ValueError(
+            f"policy gives probability {pi[s, a]:g} to action {mdp.actions[a]!r}, "
+            f"which is not allowed in state {mdp.states[s]!r}"
+        )
+    return pi
+
+
+def _readonly(pi: np.ndarray) -> np.ndarray:
+    pi.flags.writeable = False
+    return pi
+
+
+def uniform_policy(mdp: MDP) -> np.ndarray:
+    """The equiprobable random policy over the actions allowed in each state."""
+    allowed = _mdp(mdp).allowed.astype(float)
+    return _readonly(allowed / allowed.sum(axis=1, keepdims=True))
+
+
+def greedy_from_q(mdp: MDP, Q) -> np.ndarray:
+    """The deterministic policy picking ``argmax_a Q[s, a]`` (ties: lowest index).
+
+    Values within a rounding error (1e-9 relative) of the best count as ties, so
+    actions that are exactly as good on paper tie however the floats came out.
+    Entries of unavailable actions are ignored (``q_from_v`` makes them -inf).
+    """
+    _mdp(mdp)
+    shape = (mdp.n_states, mdp.n_actions)
+    try:
+        Q = np.array(Q, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"Q must be an array of numbers: {err}") from None
+    if Q.shape != shape:
+        raise ValueError(f"Q must have shape {shape}, got {Q.shape}")
+    if not np.isfinite(Q[mdp.allowed]).all():
+        raise ValueError("Q contains NaN or infinite values on available actions")
+    Q = np.where(mdp.allowed, Q, -np.inf)
+    best = Q.max(axis=1, keepdims=True)
+    tolerance = 1e-9 * max(1.0, np.abs(best).max())
+    pi = np.zeros(shape)
+    pi[np.arange(mdp.n_states), np.argmax(Q >= best - tolerance, axis=1)] = 1.0
+    return _readonly(pi)
+
+
+def greedy_policy(mdp: MDP, V) -> np.ndarray:
+    """The policy that is greedy with respect to ``V`` (one-step look-ahead).
+
+    ``pi(s) = argmax_a R[s, a] + gamma sum_s' P[s, a, s'] V[s']``; ties go to the
+    lowest action index, so the result is deterministic.
+    """
+    return greedy_from_q(mdp, q_from_v(mdp, V))
+
+
+def deterministic_policy(mdp: MDP, actions) -> np.ndarray:
+    """The one-hot policy taking ``actions[s]`` in each state.
+
+    ``actions`` is a sequence of action labels in state order, or a mapping from
+    state label to action label covering every state.
+    """
+    _mdp(mdp)
+    if isinstance(actions, Mapping):
+        missing = [s for s in mdp.states if s not in actions]
+        if missing:
+            raise ValueError(f"no action given for states {missing}")
+        extra = [s for s in actions if s not in mdp._state_index]
+        if extra:
+            mdp.index(extra[0])  # raises: unknown state
+        actions = [actions[s] for s in mdp.states]
+    elif isinstance(actions, str) or not isinstance(actions, Sequence | np.ndarray):
+        raise TypeError("actions must be a sequence (one per state) or a mapping")
+    if len(actions) != mdp.n_states:
+        raise ValueError(
+            f"actions has {len(actions)} entries but the MDP has {mdp.n_states} states"
+        )
+    pi = np.zeros((mdp.n_states, mdp.n_actions))
+    for s, a in enumerate(actions):
+        pi[s, mdp.action_index(a)] = 1.0
+    return _readonly(check_policy(mdp, pi).copy())
