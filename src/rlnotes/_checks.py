@@ -19,6 +19,8 @@ def real_array(name: str, value, shape: tuple[int, ...] | None = None) -> np.nda
     """A read-only float copy of ``value``; checks dtype, shape and finiteness."""
     if isinstance(value, str | bytes):
         raise TypeError(f"{name} must be an array of numbers, got a string")
+    if value is None:
+        raise TypeError(f"{name} must be an array of numbers, got None")
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError) as err:
@@ -27,9 +29,8 @@ def real_array(name: str, value, shape: tuple[int, ...] | None = None) -> np.nda
         raise ValueError(f"{name} must have shape {shape}, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
         where = [int(i) for i in np.argwhere(~np.isfinite(arr))[0]]
-        raise ValueError(
-            f"{name} contains NaN or infinite entries (first at {name}{where})"
-        )
+        at = f" (first at {name}{where})" if where else ""
+        raise ValueError(f"{name} contains NaN or infinite entries{at}")
     arr.flags.writeable = False
     return arr
 

@@ -57,8 +57,15 @@ class _Labelled:
         """
         if isinstance(start, list | np.ndarray):
             return np.array(_checks.distribution("start", start, self.n_states))
+        try:
+            i = self.index(start)
+        except ValueError as err:
+            if not isinstance(start, tuple):
+                raise
+            hint = "; a start distribution must be a list or an array, not a tuple"
+            raise ValueError(f"{err}{hint}") from None
         mu = np.zeros(self.n_states)
-        mu[self.index(start)] = 1.0
+        mu[i] = 1.0
         return mu
 
 

@@ -1,0 +1,127 @@
+"""Policies as (S, A) arrays: uniform, greedy, deterministic, checked."""
+
+import numpy as np
+import pytest
+
+import rlnotes as rl
+from rlnotes.policies import greedy_from_q
+
+
+def corridor_mdp(gamma=0.9):
+    """States L, M, R (R terminal); actions left, right, wait; "wait" not in M.
+
+    Moving into R pays 10, every other move costs 1.
+    """
+    states, actions = ["L", "M", "R"], ["left", "right", "wait"]
+    P = np.zeros((3, 3, 3))
+    R = np.zeros((3, 3))
+    P[0, 0, 0] = P[0, 1, 1] = P[0, 2, 0] = 1.0
+    R[0] = [-1.0, -1.0, -1.0]
+    P[1, 0, 0] = P[1, 1, 2] = 1.0
+    R[1, :2] = [-1.0, 10.0]
+    P[2, :, 2] = 1.0
+    allowed = np.ones((3, 3), dtype=bool)
+    allowed[1, 2] = False
+    return rl.MDP(
+        P,
+        R,
+        gamma,
+        states,
+        actions,
+        terminal=[False, False, True],
+        allowed=allowed,
+    )
+
+
+def assert_read_only(arr):
+    with pytest.raises(ValueError, match="read-only"):
+        arr[0, 0] = 0.5
+
+
+def test_uniform_policy_spreads_over_allowed_actions():
+    mdp = corridor_mdp()
+    pi = rl.uniform_policy(mdp)
+    np.testing.assert_allclose(pi, [[1 / 3] * 3, [0.5, 0.5, 0.0], [1 / 3] * 3])
+    assert_read_only(pi)
+    np.testing.assert_array_equal(rl.check_policy(mdp, pi), pi)
+
+
+def test_greedy_policy_picks_the_best_action():
+    mdp = corridor_mdp()
+    V = mdp.mrp(rl.deterministic_policy(mdp, ["right", "right", "wait"])).values()
+    np.testing.assert_allclose(V, [-1 + 0.9 * 10, 10.0, 0.0])
+    pi = rl.greedy_policy(mdp, V)
+    np.testing.assert_array_equal(pi, [[0, 1, 0], [0, 1, 0], [1, 0, 0]])
+    assert_read_only(pi)
+
+
+def test_greedy_ties_go_to_the_lowest_action_index():
+    mdp = corridor_mdp()
+    # With V = 0 everything in L costs -1 (a three-way tie), the terminal R ties
+    # at 0, and in M "right" (10) wins.
+    pi = rl.greedy_policy(mdp, np.zeros(3))
+    np.testing.assert_array_equal(pi.argmax(axis=1), [0, 1, 0])
+    # A tie between actions 1 and 2 only:
+    Q = np.array([[0.0, 2.0, 2.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    np.testing.assert_array_equal(greedy_from_q(mdp, Q).argmax(axis=1), [1, 0, 0])
+
+
+def test_greedy_ties_survive_rounding():
+    mdp = corridor_mdp()
+    # 0.1 + 0.2 > 0.3 in floating point; on paper they are equal.
+    Q = np.array([[0.3, 0.1 + 0.2, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    assert np.argmax(Q[0]) == 1
+    assert greedy_from_q(mdp, Q)[0].argmax() == 0
+    Q[0, 1] = 0.3 + 1e-6  # a real difference still wins
+    assert greedy_from_q(mdp, Q)[0].argmax() == 1
+
+
+def test_greedy_never_picks_an_unavailable_action():
+    mdp = corridor_mdp()
+    Q = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 99.0], [0.0, 0.0, 0.0]])
+    pi = greedy_from_q(mdp, Q)
+    np.testing.assert_array_equal(pi[1], [0, 1, 0])
+    Q[1, 2] = -np.inf  # what q_from_v puts there is accepted too
+    np.testing.assert_array_equal(greedy_from_q(mdp, Q), pi)
+    np.testing.assert_array_equal(
+        greedy_from_q(mdp, rl.q_from_v(mdp, np.zeros(3))),
+        rl.greedy_policy(mdp, np.zeros(3)),
+    )
+
+
+def test_deterministic_policy_from_a_sequence():
+    mdp = corridor_mdp()
+    pi = rl.deterministic_policy(mdp, ["wait", "left", "right"])
+    np.testing.assert_array_equal(pi, [[0, 0, 1], [1, 0, 0], [0, 1, 0]])
+    assert_read_only(pi)
+    from_array = rl.deterministic_policy(mdp, np.array(["wait", "left", "right"]))
+    np.testing.assert_array_equal(from_array, pi)
+    np.testing.assert_array_equal(
+        rl.deterministic_policy(mdp, ("wait", "left", "right")), pi
+    )
+
+
+def test_deterministic_policy_from_a_mapping():
+    mdp = corridor_mdp()
+    pi = rl.deterministic_policy(mdp, {"R": "right", "L": "wait", "M": "left"})
+    np.testing.assert_array_equal(pi, [[0, 0, 1], [1, 0, 0], [0, 1, 0]])
+
+
+def test_deterministic_policy_with_integer_labels():
+    P = np.zeros((2, 2, 2))
+    P[:, :, 1] = 1.0
+    mdp = rl.MDP(P, np.zeros((2, 2)), 0.5)
+    np.testing.assert_array_equal(
+        rl.deterministic_policy(mdp, [1, 0]), [[0, 1], [1, 0]]
+    )
+
+
+def test_check_policy_returns_a_read_only_copy():
+    mdp = corridor_mdp()
+    given = np.array([[0.2, 0.3, 0.5], [0.9, 0.1, 0.0], [1.0, 0.0, 0.0]])
+    pi = rl.check_policy(mdp, given)
+    np.testing.assert_array_equal(pi, given)
+    assert_read_only(pi)
+    given[0, 0] = 0.0
+    assert pi[0, 0] == 0.2
+    np.testing.assert_array_equal(rl.check_policy(mdp, pi.tolist()), pi)  # lists
