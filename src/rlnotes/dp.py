@@ -2,8 +2,8 @@
 
 Policy evaluation is the MRP Bellman equation of ``mdp.mrp(pi)``; value iteration
 repeats the Bellman optimality backup. Both share ``MRP.sweeps``' convergence loop.
-Sweeps are synchronous (two arrays) by default, as in S&B's Figure 4.1; pass
-``in_place=True`` for the in-place variant the book's pseudocode uses.
+Policy evaluation sweeps are synchronous (two arrays) by default, as in S&B's
+Figure 4.1; ``in_place=True`` gives the in-place variant of the book's pseudocode.
 """
 
 from __future__ import annotations
@@ -28,8 +28,8 @@ __all__ = [
 
 @dataclass(frozen=True)
 class DPResult:
-    """Outcome of a DP control algorithm: ``V``, ``Q``, a greedy ``policy``, and
-    ``iterations`` (policy-improvement steps, or value-iteration sweeps)."""
+    """Outcome of a DP control algorithm: ``V``, ``Q``, an optimal ``policy`` and
+    ``iterations`` (policy evaluations, or value-iteration sweeps); read-only."""
 
     V: np.ndarray
     Q: np.ndarray
@@ -66,9 +66,42 @@ def policy_improvement(mdp: MDP, V) -> np.ndarray:
     return greedy_policy(_mdp(mdp), V)
 
 
-def _result(mdp: MDP, V: np.ndarray, iterations: int) -> DPResult:
+def _readonly(*arrays: np.ndarray) -> None:
+    for a in arrays:
+        a.flags.writeable = False
+
+
+def _proper_greedy(mdp: MDP, Q: np.ndarray) -> np.ndarray:
+    """A greedy policy for ``Q`` that reaches a terminal state when it can.
+
+    With gamma < 1 any greedy policy of ``Q*`` is optimal. With gamma = 1, ties can
+    hide a loop: on S&B's random walk every inner state has ``V* = 1``, and
+    lowest-index ties send A right and B left forever. So among the tied best
+    actions we pick, state by state outwards from the terminal states, one that
+    moves closer to them with positive probability (ties: lowest index).
+    """
+    pi = np.array(greedy_from_q(mdp, Q))
+    if mdp.gamma < 1.0:
+        return pi
+    Q = np.where(mdp.allowed, Q, -np.inf)
+    best = Q.max(axis=1, keepdims=True)
+    tied = Q >= best - 1e-9 * max(1.0, np.abs(best[np.isfinite(best)]).max())
+    done = mdp.terminal.copy()
+    while True:
+        toward = tied & (mdp.P[:, :, done].sum(axis=2) > 0) & ~done[:, None]
+        states = np.flatnonzero(toward.any(axis=1))
+        if states.size == 0:
+            return pi
+        pi[states] = 0.0
+        pi[states, np.argmax(toward[states], axis=1)] = 1.0
+        done[states] = True
+
+
+def _result(mdp: MDP, V: np.ndarray, iterations: int, pi=None) -> DPResult:
     Q = q_from_v(mdp, V)
-    return DPResult(V=V, Q=Q, policy=greedy_from_q(mdp, Q), iterations=iterations)
+    pi = _proper_greedy(mdp, Q) if pi is None else np.array(pi)
+    _readonly(V, Q, pi)
+    return DPResult(V=V, Q=Q, policy=pi, iterations=iterations)
 
 
 def policy_iteration(mdp: MDP, policy=None, max_iterations: int = 1000) -> DPResult:
@@ -78,7 +111,9 @@ def policy_iteration(mdp: MDP, policy=None, max_iterations: int = 1000) -> DPRes
     linear solve of ``mdp.mrp(pi)``). The policy counts as stable when no action
     improves on it by more than a rounding error in any state, which stops the
     flip-flopping between equally good actions that an exact "policy unchanged"
-    test allows (S&B Exercise 4.4). ``iterations`` counts the evaluations.
+    test allows (S&B Exercise 4.4). ``iterations`` counts the evaluations and
+    ``policy`` is the stable policy itself. With gamma = 1 every policy visited
+    must reach a terminal state; evaluating one that does not raises ValueError.
     """
     mdp = _mdp(mdp)
     pi = uniform_policy(mdp) if policy is None else check_policy(mdp, policy)
@@ -89,7 +124,7 @@ def policy_iteration(mdp: MDP, policy=None, max_iterations: int = 1000) -> DPRes
         V_pi = np.einsum("sa,sa->s", pi, np.where(mdp.allowed, Q, 0.0))
         tolerance = 1e-9 * max(1.0, np.abs(V).max())
         if np.all(Q.max(axis=1) - V_pi <= tolerance):
-            return _result(mdp, V, iteration)
+            return _result(mdp, V, iteration, pi)
         pi = greedy_from_q(mdp, Q)
     raise ValueError(f"policy iteration did not stabilise in {max_iterations} steps")
 
@@ -100,7 +135,8 @@ def value_iteration(
     """Value iteration: ``V(s) <- max_a R[s, a] + gamma sum_s' P[s, a, s'] V(s')``.
 
     Synchronous sweeps from ``V = 0`` until the largest change is below ``theta``;
-    ``iterations`` counts the sweeps.
+    ``iterations`` counts the sweeps. ``policy`` is greedy in ``Q``; with gamma = 1
+    ties are broken towards the terminal states so that the policy ends episodes.
     """
     mdp = _mdp(mdp)
 
