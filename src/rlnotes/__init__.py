@@ -1,0 +1,37 @@
+"""rlnotes: tabular reinforcement learning for the rlnotes course book.
+
+The core is the tabular model (``MarkovChain``, ``MRP``, ``MDP``); dynamic
+programming (:mod:`rlnotes.dp`) and the classic examples (:mod:`rlnotes.examples`)
+are built on it. Importing the package registers its gymnasium environments
+(:mod:`rlnotes.envs`), e.g. ``gymnasium.make("rlnotes/Maze-5x5-v0")``.
+"""
+
+from . import dp, envs, examples, grid, plotting
+from .models import MDP, MRP, MarkovChain, q_from_v
+from .policies import (
+    check_policy,
+    deterministic_policy,
+    greedy_policy,
+    uniform_policy,
+)
+from .returns import discounted_return, returns
+
+__all__ = [
+    "MDP",
+    "MRP",
+    "MarkovChain",
+    "check_policy",
+    "deterministic_policy",
+    "discounted_return",
+    "dp",
+    "envs",
+    "examples",
+    "greedy_policy",
+    "grid",
+    "plotting",
+    "q_from_v",
+    "returns",
+    "uniform_policy",
+]
+
+__version__ = "0.1.0"

@@ -1,0 +1,414 @@
+"""Grid worlds from text maps: the one builder behind every grid in the package.
+
+A map is a block of text, one line per row, row 0 at the top::
+
+    ...+
+    .#.-
+    S...
+
+``#`` is a wall, ``.`` a free cell and ``S`` the (optional, single) start cell.
+Every other character must be declared: as a terminal cell (``terminals`` maps the
+character to the reward for entering it) or as a teleport cell (``teleports`` maps
+it to the character of its destination and the reward of the jump). A teleport's
+destination character marks a free cell and must appear exactly once.
+
+Dynamics (:func:`build`). The actions are ``ACTIONS = ("up", "down", "right",
+"left")``, Sutton & Barto's order, the same for every grid in the package. From a
+non-terminal cell:
+
+1. a teleport cell sends the agent to its destination whatever the action, with the
+   teleport's reward (S&B Example 3.5);
+2. otherwise the agent moves in the chosen direction with probability ``1 - slip``
+   and in each perpendicular direction with probability ``slip / 2`` (the slippery
+   floor of Russell & Norvig's 4x3 world);
+3. a move off the grid or into a wall leaves the agent in place;
+4. then the wind of the column the agent left pushes it ``wind[col]`` cells up,
+   stopping at the top edge or a wall (S&B Example 6.5);
+5. the reward of the move is the reward of the terminal cell entered, else
+   ``off_grid_reward`` if the move was blocked, else ``step_reward``.
+
+So a terminal's reward *replaces* the step reward on the move into it. Terminal
+cells are absorbing with zero reward. The states of the MDP are the non-wall cells
+``(row, col)`` in row-major order.
+"""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from numbers import Real
+from types import MappingProxyType
+
+import numpy as np
+
+from . import _checks
+from .models import MDP
+
+__all__ = [
+    "ACTIONS",
+    "MOVES",
+    "GridLayout",
+    "GridMDP",
+    "build",
+    "check_reward",
+    "outcomes",
+    "parse",
+]
+
+#: The actions of every grid world, in Sutton & Barto's order {up, down, right, left}.
+ACTIONS = ("up", "down", "right", "left")
+#: The ``(d_row, d_col)`` of each action; row 0 is the top row, so "up" is -1.
+MOVES = MappingProxyType(
+    {"up": (-1, 0), "down": (1, 0), "right": (0, 1), "left": (0, -1)}
+)
+_PERPENDICULAR = {
+    "up": ("right", "left"),
+    "down": ("right", "left"),
+    "right": ("up", "down"),
+    "left": ("up", "down"),
+}
+
+WALL, FREE, START = "#", ".", "S"
+
+Cell = tuple[int, int]
+
+
+@dataclass(frozen=True)
+class GridLayout:
+    """What a grid world looks like: its map and the role of each cell.
+
+    Built by :func:`parse`; the environments draw it. ``terminals`` maps a cell to
+    the reward for entering it, ``teleports`` maps a cell to ``(destination,
+    reward)``, ``wind[col]`` is the upward push of column ``col``.
+    """
+
+    rows: tuple[str, ...]
+    start: Cell | None
+    walls: frozenset
+    terminals: Mapping
+    teleports: Mapping
+    wind: tuple[int, ...]
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(n_rows, n_cols)``."""
+        return len(self.rows), len(self.rows[0])
+
+    @property
+    def cells(self) -> tuple[Cell, ...]:
+        """The non-wall cells in row-major order: the states of the MDP."""
+        n_rows, n_cols = self.shape
+        return tuple(
+            (r, c)
+            for r in range(n_rows)
+            for c in range(n_cols)
+            if (r, c) not in self.walls
+        )
+
+    def char(self, cell: Cell) -> str:
+        """The map character of ``cell``."""
+        r, c = cell
+        return self.rows[r][c]
+
+
+def _map_rows(text_map) -> tuple[str, ...]:
+    if isinstance(text_map, str):
+        lines = textwrap.dedent(text_map).strip("\n").split("\n")
+    elif isinstance(text_map, Sequence) and all(isinstance(x, str) for x in text_map):
+        lines = list(text_map)
+    else:
+        raise TypeError(
+            "the map must be a string (one line per row) or a sequence of strings, "
+            f"got {type(text_map).__name__}"
+        )
+    rows = tuple(line.strip() for line in lines)
+    if not rows or not rows[0]:
+        raise ValueError("the map is empty")
+    for i, row in enumerate(rows):
+        if len(row) != len(rows[0]):
+            raise ValueError(
+                f"the map is ragged: row {i} has {len(row)} cells but row 0 has "
+                f"{len(rows[0])}"
+            )
+    return rows
+
+
+def _reward(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value}")
+    return float(value)
+
+
+def _symbols(name: str, mapping) -> dict:
+    if mapping is None:
+        return {}
+    if not isinstance(mapping, Mapping):
+        raise TypeError(
+            f"{name} must be a mapping from map characters, got {mapping!r}"
+        )
+    for ch in mapping:
+        if not isinstance(ch, str) or len(ch) != 1 or ch.isspace():
+            raise ValueError(f"{name} keys must be single map characters, got {ch!r}")
+        if ch in (WALL, FREE, START):
+            raise ValueError(f"{name} cannot redefine the reserved character {ch!r}")
+    return dict(mapping)
+
+
+def parse(text_map, terminals=None, teleports=None, wind=None) -> GridLayout:
+    """Read a map (see the module docstring) into a :class:`GridLayout`.
+
+    Parameters
+    ----------
+    text_map : str or sequence of str
+        One line (string) per row; leading indentation of a block string is removed.
+    terminals : mapping char -> float, optional
+        Terminal characters and the reward for entering them.
+    teleports : mapping char -> (char, float), optional
+        Teleport characters, their destination character and the jump's reward.
+    wind : sequence of int, optional
+        Upward push of each column (default no wind).
+    """
+    rows = _map_rows(text_map)
+    n_rows, n_cols = len(rows), len(rows[0])
+    terminals = {
+        k: _reward(f"terminals[{k!r}]", v)
+        for k, v in _symbols("terminals", terminals).items()
+    }
+    teleports = _symbols("teleports", teleports)
+    both = set(terminals) & set(teleports)
+    if both:
+        raise ValueError(f"characters {sorted(both)} are both terminals and teleports")
+    where: dict[str, list[Cell]] = {}
+    for r, row in enumerate(rows):
+        for c, ch in enumerate(row):
+            where.setdefault(ch, []).append((r, c))
+
+    jumps = {}
+    for ch, value in teleports.items():
+        if not (isinstance(value, tuple | list) and len(value) == 2):
+            raise TypeError(
+                f"teleports[{ch!r}] must be a pair (destination character, reward), "
+                f"got {value!r}"
+            )
+        dest, reward = value
+        if not isinstance(dest, str) or len(where.get(dest, [])) != 1:
+            raise ValueError(
+                f"the destination {dest!r} of teleport {ch!r} must be a character that "
+                "appears exactly once in the map"
+            )
+        if dest == WALL:
+            raise ValueError(f"teleport {ch!r} cannot lead into a wall")
+        jumps[ch] = (where[dest][0], _reward(f"teleports[{ch!r}] reward", reward))
+    destinations = {value[0] for value in teleports.values()}
+
+    known = {WALL, FREE, START} | set(terminals) | set(teleports) | destinations
+    unknown = sorted(set(where) - known)
+    if unknown:
+        raise ValueError(
+            f"unknown map characters {unknown}; use '#' wall, '.' free, 'S' start, or "
+            "declare them in terminals or teleports"
+        )
+    for ch in [*terminals, *teleports]:
+        if ch not in where:
+            raise ValueError(f"{ch!r} is declared but does not appear in the map")
+    starts = where.get(START, [])
+    if len(starts) > 1:
+        raise ValueError(f"the map has {len(starts)} start cells 'S'; at most one")
+    if len(where.get(WALL, [])) == n_rows * n_cols:
+        raise ValueError("the map has only walls")
+
+    if wind is None:
+        wind = (0,) * n_cols
+    else:
+        if isinstance(wind, str) or not isinstance(wind, Sequence | np.ndarray):
+            raise TypeError(f"wind must be a sequence of integers, got {wind!r}")
+        wind = tuple(_checks.positive_int("wind strength", w) for w in wind)
+        if len(wind) != n_cols:
+            raise ValueError(
+                f"wind has {len(wind)} entries but the map has {n_cols} columns"
+            )
+
+    cell_terminals = {
+        cell: reward for ch, reward in terminals.items() for cell in where[ch]
+    }
+    cell_teleports = {cell: jumps[ch] for ch in jumps for cell in where[ch]}
+    return GridLayout(
+        rows=rows,
+        start=starts[0] if starts else None,
+        walls=frozenset(where.get(WALL, [])),
+        terminals=MappingProxyType(cell_terminals),
+        teleports=MappingProxyType(cell_teleports),
+        wind=wind,
+    )
+
+
+def _slide(layout: GridLayout, cell: Cell, d_row: int, d_col: int) -> tuple[Cell, bool]:
+    """One cell in direction ``(d_row, d_col)``, or stay if blocked (``True``)."""
+    n_rows, n_cols = layout.shape
+    r, c = cell[0] + d_row, cell[1] + d_col
+    if not (0 <= r < n_rows and 0 <= c < n_cols) or (r, c) in layout.walls:
+        return cell, True
+    return (r, c), False
+
+
+def outcomes(
+    layout: GridLayout,
+    cell: Cell,
+    action: str,
+    *,
+    step_reward: float = 0.0,
+    off_grid_reward: float | None = None,
+    slip: float = 0.0,
+) -> list[tuple[float, Cell, float]]:
+    """The possible results ``(probability, next cell, reward)`` of one action.
+
+    The single loop of grid dynamics (rules 1-5 of the module docstring); a
+    terminal cell is not special-cased here, :func:`build` makes it absorbing.
+    """
+    if off_grid_reward is None:
+        off_grid_reward = step_reward
+    if cell in layout.teleports:
+        destination, reward = layout.teleports[cell]
+        return [(1.0, destination, reward)]
+    side = _PERPENDICULAR[action]
+    directions = [(action, 1.0 - slip), (side[0], slip / 2), (side[1], slip / 2)]
+    result = []
+    for direction, p in directions:
+        if p == 0:
+            continue
+        nxt, blocked = _slide(layout, cell, *MOVES[direction])
+        for _ in range(layout.wind[cell[1]]):
+            nxt, _ = _slide(layout, nxt, -1, 0)
+        if nxt in layout.terminals:
+            reward = layout.terminals[nxt]
+        elif blocked:
+            reward = off_grid_reward
+        else:
+            reward = step_reward
+        result.append((p, nxt, reward))
+    return result
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class GridMDP(MDP):
+    """An :class:`~rlnotes.models.MDP` built from a grid map, with its picture.
+
+    ``layout`` is the :class:`GridLayout` the environments render; ``reward`` is
+    ``r(s, a, s') = E[R_{t+1} | s, a, s']`` (S&B eq. 3.6), shape (S, A, S), the
+    reward a sampled transition pays. Its expectation is ``R``:
+    ``sum_s' P[s, a, s'] r(s, a, s') = R[s, a]``.
+    """
+
+    layout: GridLayout = None
+    reward: np.ndarray = None
+
+    def __post_init__(self):
+        super().__post_init__()
+        if not isinstance(self.layout, GridLayout):
+            raise TypeError(
+                f"layout must be a GridLayout, got {type(self.layout).__name__}"
+            )
+        if self.states != self.layout.cells:
+            raise ValueError(
+                "the states of a GridMDP must be the layout's cells in order"
+            )
+        object.__setattr__(self, "reward", check_reward(self, self.reward))
+
+
+def check_reward(mdp: MDP, reward) -> np.ndarray:
+    """``reward`` as a read-only (S, A, S) table ``r(s, a, s')`` that fits ``mdp``.
+
+    Checks the shape and that its expectation under ``P`` is ``R`` wherever an
+    action is allowed. ``None`` gives the table ``r(s, a, s') = R[s, a]``, exact for
+    every MDP whose reward depends on ``(s, a)`` only.
+    """
+    S, A = mdp.n_states, mdp.n_actions
+    if reward is None:
+        r = np.repeat(np.asarray(mdp.R)[:, :, None], S, axis=2)
+        r.flags.writeable = False
+        return r
+    r = _checks.real_array("reward", reward, (S, A, S))
+    expected = np.einsum("sat,sat->sa", mdp.P, r)
+    bad = mdp.allowed & (
+        np.abs(expected - mdp.R) > 1e-9 * max(1.0, np.abs(mdp.R).max())
+    )
+    if bad.any():
+        s, a = np.argwhere(bad)[0]
+        raise ValueError(
+            f"reward does not average to R at (s={mdp.states[s]!r}, "
+            f"a={mdp.actions[a]!r}): sum_s' P r = {expected[s, a]:.12g} but "
+            f"R = {mdp.R[s, a]:.12g}"
+        )
+    return r
+
+
+def build(
+    text_map,
+    *,
+    step_reward: float = 0.0,
+    terminals: Mapping | None = None,
+    teleports: Mapping | None = None,
+    off_grid_reward: float | None = None,
+    slip: float = 0.0,
+    wind: Sequence[int] | None = None,
+    gamma: float = 1.0,
+) -> GridMDP:
+    """The MDP of a grid world (see the module docstring for the rules).
+
+    Parameters
+    ----------
+    text_map : str or sequence of str
+        The map; see :func:`parse` for it and ``terminals``, ``teleports``, ``wind``.
+    step_reward : float
+        Reward of an ordinary move.
+    off_grid_reward : float, optional
+        Reward of a move blocked by the edge or a wall (default ``step_reward``).
+    slip : float in [0, 1]
+        Probability of moving perpendicular to the chosen direction (half each side).
+    gamma : float in [0, 1]
+    """
+    layout = parse(text_map, terminals=terminals, teleports=teleports, wind=wind)
+    step_reward = _reward("step_reward", step_reward)
+    if off_grid_reward is not None:
+        off_grid_reward = _reward("off_grid_reward", off_grid_reward)
+    slip = _reward("slip", slip)
+    if not 0.0 <= slip <= 1.0:
+        raise ValueError(f"slip must be in [0, 1], got {slip}")
+    cells = layout.cells
+    index = {cell: i for i, cell in enumerate(cells)}
+    S, A = len(cells), len(ACTIONS)
+    P = np.zeros((S, A, S))
+    R = np.zeros((S, A))
+    total = np.zeros((S, A, S))  # sum of p * r per (s, a, s')
+    terminal = np.array([cell in layout.terminals for cell in cells])
+    for s, cell in enumerate(cells):
+        if terminal[s]:
+            P[s, :, s] = 1.0
+            continue
+        for a, action in enumerate(ACTIONS):
+            for p, nxt, r in outcomes(
+                layout,
+                cell,
+                action,
+                step_reward=step_reward,
+                off_grid_reward=off_grid_reward,
+                slip=slip,
+            ):
+                P[s, a, index[nxt]] += p
+                R[s, a] += p * r
+                total[s, a, index[nxt]] += p * r
+    reward = np.divide(total, P, out=np.zeros_like(P), where=P > 0)
+    return GridMDP(
+        P,
+        R,
+        gamma,
+        states=cells,
+        actions=ACTIONS,
+        terminal=terminal,
+        layout=layout,
+        reward=reward,
+    )

@@ -1,0 +1,302 @@
+"""Dynamic programming (rlnotes.dp) on the examples and on gymnasium's toy-text MDPs."""
+
+import gymnasium
+import numpy as np
+import pytest
+
+import rlnotes as rl
+from rlnotes import dp, examples
+
+# S&B Figure 4.1, left column: v_k of the random policy after k synchronous sweeps.
+FIGURE_4_1 = {
+    1: [[0, -1, -1, -1], [-1, -1, -1, -1], [-1, -1, -1, -1], [-1, -1, -1, 0]],
+    2: [
+        [0, -1.7, -2.0, -2.0],
+        [-1.7, -2.0, -2.0, -2.0],
+        [-2.0, -2.0, -2.0, -1.7],
+        [-2.0, -2.0, -1.7, 0],
+    ],
+    3: [
+        [0, -2.4, -2.9, -3.0],
+        [-2.4, -2.9, -3.0, -2.9],
+        [-2.9, -3.0, -2.9, -2.4],
+        [-3.0, -2.9, -2.4, 0],
+    ],
+    10: [
+        [0, -6.1, -8.4, -9.0],
+        [-6.1, -7.7, -8.4, -8.4],
+        [-8.4, -8.4, -7.7, -6.1],
+        [-9.0, -8.4, -6.1, 0],
+    ],
+}
+FIGURE_4_1_LIMIT = [
+    [0, -14, -20, -22],
+    [-14, -18, -20, -20],
+    [-20, -20, -18, -14],
+    [-22, -20, -14, 0],
+]
+
+
+@pytest.mark.parametrize("k", sorted(FIGURE_4_1))
+def test_figure_4_1_sweeps(k):
+    mdp = examples.gridworld_4x4()
+    V = dp.policy_evaluation(mdp, rl.uniform_policy(mdp), max_sweeps=k)
+    # The book prints one decimal, rounding -1.75 (k=2) to -1.7: compare to 0.05.
+    np.testing.assert_allclose(
+        V.reshape(4, 4), FIGURE_4_1[k], rtol=0, atol=0.05 + 1e-12
+    )
+    if k != 2:
+        np.testing.assert_array_equal(np.round(V, 1).reshape(4, 4), FIGURE_4_1[k])
+
+
+def test_figure_4_1_limit():
+    mdp = examples.gridworld_4x4()
+    V = dp.policy_evaluation(mdp, rl.uniform_policy(mdp))
+    np.testing.assert_allclose(V.reshape(4, 4), FIGURE_4_1_LIMIT, atol=1e-8)
+
+
+def test_figure_4_1_greedy_policy_of_the_random_values_is_optimal():
+    mdp = examples.gridworld_4x4()
+    V = dp.policy_evaluation(mdp, rl.uniform_policy(mdp))
+    pi = dp.policy_improvement(mdp, V)
+    V_pi = mdp.mrp(pi).values()
+    # Optimal: minus the number of steps to the nearest corner.
+    steps = [min(r + c, 6 - r - c) for r in range(4) for c in range(4)]
+    np.testing.assert_allclose(V_pi, -np.array(steps, dtype=float))
+    np.testing.assert_allclose(V_pi, dp.value_iteration(mdp).V)
+    # Figure 4.1's right column at k = infinity: e.g. (0, 1) goes left, (1, 2)
+    # has two best moves (down, left; ties go to the lower index "down").
+    a = dict(zip(mdp.states, np.argmax(pi, axis=1), strict=True))
+    assert mdp.actions[a[(0, 1)]] == "left"
+    assert mdp.actions[a[(3, 2)]] == "right"
+    assert mdp.actions[a[(1, 2)]] == "down"
+
+
+def count_sweeps(mdp, in_place, theta=1e-10):
+    """Sweeps of policy evaluation (random policy) until no change >= theta."""
+    mrp = mdp.mrp(rl.uniform_policy(mdp))
+    V = np.zeros(mdp.n_states)
+    for n, V_new in enumerate(mrp.sweeps(in_place=in_place), start=1):
+        if np.max(np.abs(V_new - V)) < theta:
+            return V_new, n
+        V = V_new
+
+
+def test_in_place_sweeps_converge_to_the_same_values_faster():
+    mdp = examples.gridworld_4x4()
+    V_sync, n_sync = count_sweeps(mdp, in_place=False)
+    V_in, n_in = count_sweeps(mdp, in_place=True)
+    np.testing.assert_allclose(V_in, V_sync, atol=1e-8)
+    assert n_in < n_sync
+    V = dp.policy_evaluation(mdp, rl.uniform_policy(mdp), in_place=True)
+    np.testing.assert_allclose(V.reshape(4, 4), FIGURE_4_1_LIMIT, atol=1e-8)
+
+
+MDP_EXAMPLES = [
+    examples.student_mdp,
+    examples.random_walk,
+    examples.gridworld_4x4,
+    examples.gridworld_5x5,
+    examples.russell_norvig_4x3,
+    examples.lecture_maze,
+    examples.assignment_grid,
+    examples.windy_gridworld,
+]
+
+
+@pytest.mark.parametrize("make", MDP_EXAMPLES)
+def test_value_iteration_and_policy_iteration_agree(make):
+    mdp = make()
+    vi = dp.value_iteration(mdp)
+    pi = dp.policy_iteration(mdp)
+    np.testing.assert_allclose(vi.V, pi.V, atol=1e-6)
+    # Both policies are optimal (they may break ties differently).
+    for result in (vi, pi):
+        np.testing.assert_allclose(mdp.mrp(result.policy).values(), pi.V, atol=1e-6)
+    assert np.all(vi.V >= dp.policy_evaluation(mdp, rl.uniform_policy(mdp)) - 1e-9)
+
+
+def test_greedy_policy_of_v_star_can_loop_when_undiscounted():
+    # Random walk, gamma 1: V* = 1 in A..E, so in B..E "left" and "right" tie and
+    # the lowest index (left) wins; A goes right, B left: A <-> B forever, return 0.
+    # Greedy with respect to V* is optimal for gamma < 1, not in general for gamma 1.
+    mdp = examples.random_walk()
+    vi = dp.value_iteration(mdp)
+    np.testing.assert_allclose(vi.V, [0, 1, 1, 1, 1, 1, 0])
+    naive = rl.greedy_policy(mdp, vi.V)
+    assert [mdp.actions[a] for a in np.argmax(naive, axis=1)[1:3]] == [
+        "right",
+        "left",
+    ]
+    with pytest.raises(ValueError, match=r"\['A', 'B', 'C', 'D', 'E'\] never do"):
+        mdp.mrp(naive).values()
+    # value_iteration breaks the ties towards the terminal states instead.
+    assert [mdp.actions[a] for a in np.argmax(vi.policy, axis=1)[1:6]] == ["right"] * 5
+    np.testing.assert_allclose(mdp.mrp(vi.policy).values(), vi.V)
+
+
+def test_policy_iteration_returns_the_policy_it_evaluated():
+    mdp = examples.random_walk()
+    result = dp.policy_iteration(mdp)
+    np.testing.assert_allclose(mdp.mrp(result.policy).values(), result.V)
+
+
+def test_lecture_maze_optimal_path():
+    # 8 moves to the target: 7 steps at -0.1, then +1.
+    mdp = examples.lecture_maze()
+    V = dp.value_iteration(mdp).V
+    gamma = mdp.gamma
+    expected = sum(-0.1 * gamma**k for k in range(7)) + gamma**7 * 1.0
+    assert V[mdp.index((0, 0))] == pytest.approx(expected, abs=1e-9)
+
+
+# --- gymnasium's toy-text MDPs --------------------------------------------------------
+
+
+def independent_value_iteration(env, gamma, theta=1e-12):
+    """Value iteration written directly over ``env.unwrapped.P`` (dict loops)."""
+    table = env.unwrapped.P
+    V = {s: 0.0 for s in table}
+    while True:
+        delta = 0.0
+        for s in table:
+            best = max(
+                sum(
+                    p * (r + (0.0 if done else gamma * V[s1]))
+                    for p, s1, r, done in rows
+                )
+                for rows in table[s].values()
+            )
+            delta = max(delta, abs(best - V[s]))
+            V[s] = best
+        if delta < theta:
+            return np.array([V[s] for s in sorted(table)])
+
+
+def test_frozen_lake_value_iteration_matches_an_independent_one():
+    env = gymnasium.make("FrozenLake-v1")
+    mdp = rl.MDP.from_gymnasium(env, 0.99)
+    assert mdp.n_states == 16 and mdp.n_actions == 4
+    V = dp.value_iteration(mdp).V
+    np.testing.assert_allclose(V, independent_value_iteration(env, 0.99), atol=1e-6)
+    holes_and_goal = [5, 7, 11, 12, 15]
+    np.testing.assert_array_equal(np.flatnonzero(mdp.terminal), holes_and_goal)
+
+
+def test_frozen_lake_optimal_policy_success_rate_by_rollouts():
+    env = gymnasium.make("FrozenLake-v1", max_episode_steps=10_000)
+    mdp = rl.MDP.from_gymnasium(env, 1.0)
+    result = dp.value_iteration(mdp)
+    np.testing.assert_allclose(
+        result.V, independent_value_iteration(env, 1.0), atol=1e-6
+    )
+    p = result.V[0]
+    assert p == pytest.approx(0.8235, abs=1e-4)
+    action = np.argmax(result.policy, axis=1)
+    n, wins = 2000, 0
+    for episode in range(n):
+        s, _ = env.reset(seed=episode)
+        done = False
+        while not done:
+            s, r, terminated, truncated, _ = env.step(int(action[s]))
+            done = terminated or truncated
+        assert not truncated
+        wins += r == 1.0
+    stderr = np.sqrt(p * (1 - p) / n)
+    assert abs(wins / n - p) < 3 * stderr
+
+
+def test_cliff_walking_optimal_start_value():
+    env = gymnasium.make("CliffWalking-v1")
+    mdp = rl.MDP.from_gymnasium(env, 1.0)
+    assert mdp.n_states == 48 and np.flatnonzero(mdp.terminal).tolist() == [47]
+    V = dp.value_iteration(mdp).V
+    assert V[36] == -13.0  # start (3, 0): up, 11 x right, down
+    # The goal's own row is never used (the episode ends on entering it).
+    np.testing.assert_allclose(V[:47], independent_value_iteration(env, 1.0)[:47])
+
+
+def taxi_distances(env):
+    """Fewest actions from each state to a successful drop-off (Bellman-Ford)."""
+    table = env.unwrapped.P
+    d = {s: np.inf for s in table}
+    changed = True
+    while changed:
+        changed = False
+        for s in table:
+            for rows in table[s].values():
+                ((_, s1, r, done),) = rows  # Taxi is deterministic
+                new = 1 if (done and r == 20) else 1 + d[s1]
+                if new < d[s]:
+                    d[s], changed = new, True
+    return d
+
+
+def test_taxi_optimal_values():
+    env = gymnasium.make("Taxi-v4")
+    mdp = rl.MDP.from_gymnasium(env, 1.0)
+    assert (mdp.n_states, mdp.n_actions) == (500, 6)
+    result = dp.value_iteration(mdp)
+    d = taxi_distances(env)
+    # -1 per step and +20 for the drop-off: V*(s) = 20 - (d(s) - 1) = 21 - d(s).
+    live = [s for s in range(500) if not mdp.terminal[s]]
+    np.testing.assert_allclose(result.V[live], [21 - d[s] for s in live])
+    # The greedy policy earns V*(S_0) in the real environment (it is deterministic).
+    action = np.argmax(result.policy, axis=1)
+    for seed in range(20):
+        s, _ = env.reset(seed=seed)
+        G, done, start = 0.0, False, s
+        while not done:
+            s, r, terminated, truncated, _ = env.step(int(action[s]))
+            G += r
+            done = terminated or truncated
+        assert G == result.V[start]
+
+
+# --- bad input ---------------------------------------------------------------------
+
+
+def test_policy_evaluation_rejects_a_policy_of_the_wrong_shape():
+    mdp = examples.gridworld_4x4()
+    with pytest.raises(ValueError, match=r"policy must have shape \(16, 4\)"):
+        dp.policy_evaluation(mdp, np.full((4, 4), 0.25))
+
+
+def test_policy_evaluation_rejects_a_policy_that_is_not_a_distribution():
+    mdp = examples.gridworld_4x4()
+    with pytest.raises(ValueError, match=r"policy row \(0, 0\) sums to 2"):
+        dp.policy_evaluation(mdp, np.full((16, 4), 0.5))
+    negative = np.tile([1.5, -0.5, 0, 0], (16, 1))
+    with pytest.raises(ValueError, match="negative probability"):
+        dp.policy_evaluation(mdp, negative)
+
+
+def test_policy_evaluation_rejects_a_disallowed_action():
+    mdp = examples.student_mdp()
+    pi = np.zeros((5, 5))
+    pi[:, 0] = 1.0  # Study everywhere, but FB has only Facebook and Quit
+    with pytest.raises(ValueError, match="'Study', which is not allowed in state 'FB'"):
+        dp.policy_evaluation(mdp, pi)
+
+
+@pytest.mark.parametrize("theta", [0, -1e-3])
+def test_theta_must_be_positive(theta):
+    mdp = examples.gridworld_4x4()
+    with pytest.raises(ValueError, match="theta must be > 0"):
+        dp.policy_evaluation(mdp, rl.uniform_policy(mdp), theta=theta)
+    with pytest.raises(ValueError, match="theta must be > 0"):
+        dp.value_iteration(mdp, theta=theta)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda m: dp.policy_evaluation(m, np.ones((3, 3)) / 3),
+        dp.value_iteration,
+        dp.policy_iteration,
+        lambda m: dp.policy_improvement(m, np.zeros(3)),
+    ],
+)
+def test_dp_functions_need_an_mdp(call):
+    with pytest.raises(TypeError, match="expected an MDP, got MRP"):
+        call(examples.student_mrp())

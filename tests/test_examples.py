@@ -1,0 +1,526 @@
+"""The example models reproduce their sources' published numbers (rlnotes.examples),
+and the grid builder behind them (rlnotes.grid) builds what its rules say."""
+
+import numpy as np
+import pytest
+
+import rlnotes as rl
+from rlnotes import dp, examples, grid
+
+
+def as_grid(mdp, values, fill=np.nan):
+    """Values of a grid MDP as a (rows, cols) array; walls get ``fill``."""
+    out = np.full(mdp.layout.shape, fill)
+    for cell, v in zip(mdp.states, values, strict=True):
+        out[cell] = v
+    return out
+
+
+def transitions(mdp, state, action):
+    """``{s': (p, r(s, a, s'))}`` of one state-action pair."""
+    s, a = mdp.index(state), mdp.action_index(action)
+    return {
+        mdp.states[t]: (mdp.P[s, a, t], mdp.reward[s, a, t])
+        for t in np.flatnonzero(mdp.P[s, a])
+    }
+
+
+# --- Markov chains and MRPs ---------------------------------------------------------
+
+
+def test_sleep_run_icecream_is_the_lecture_table():
+    chain = examples.sleep_run_icecream()
+    assert chain.states == ("Sleep", "Run", "Ice Cream")
+    np.testing.assert_array_equal(
+        chain.P, [[0.2, 0.6, 0.2], [0.1, 0.6, 0.3], [0.2, 0.7, 0.1]]
+    )
+
+
+def test_student_chain_structure():
+    chain = examples.student_chain()
+    assert chain.states == ("C1", "C2", "C3", "Pass", "Pub", "FB", "Sleep")
+    P = {
+        (chain.states[i], chain.states[j]): chain.P[i, j]
+        for i, j in np.argwhere(chain.P > 0)
+    }
+    assert P == {
+        ("C1", "C2"): 0.5,
+        ("C1", "FB"): 0.5,
+        ("C2", "C3"): 0.8,
+        ("C2", "Sleep"): 0.2,
+        ("C3", "Pass"): 0.6,
+        ("C3", "Pub"): 0.4,
+        ("Pass", "Sleep"): 1.0,
+        ("Pub", "C1"): 0.2,
+        ("Pub", "C2"): 0.4,
+        ("Pub", "C3"): 0.4,
+        ("FB", "C1"): 0.1,
+        ("FB", "FB"): 0.9,
+        ("Sleep", "Sleep"): 1.0,
+    }
+    np.testing.assert_array_equal(chain.absorbing(), [0, 0, 0, 0, 0, 0, 1])
+
+
+def test_student_mrp_gamma_09_values_as_printed():
+    V = examples.student_mrp(0.9).values()
+    np.testing.assert_array_equal(
+        np.round(V, 1), [-5.0, 0.9, 4.1, 10.0, 1.9, -7.6, 0.0]
+    )
+
+
+def test_student_mrp_gamma_1_values_as_printed():
+    V = examples.student_mrp(1.0).values()
+    # Silver prints -13 and -23 for C1 and FB (rounded to integers), the rest to 0.1.
+    np.testing.assert_allclose(V, [-13, 1.5, 4.3, 10, 0.8, -23, 0], atol=0.5)
+    np.testing.assert_array_equal(
+        np.round(V[[1, 2, 3, 4, 6]], 1), [1.5, 4.3, 10, 0.8, 0]
+    )
+    np.testing.assert_array_equal(np.round(V[[0, 5]], 2), [-12.54, -22.54])
+
+
+def test_student_mrp_gamma_0_values_are_the_rewards():
+    mrp = examples.student_mrp(0.0)
+    np.testing.assert_array_equal(mrp.values(), [-2, -2, -2, 10, 1, -1, 0])
+
+
+def test_student_mdp_structure():
+    mdp = examples.student_mdp()
+    assert mdp.states == ("C1", "C2", "C3", "FB", "Sleep")
+    assert mdp.actions == ("Study", "Facebook", "Quit", "Sleep", "Pub")
+    allowed = {
+        s: {a for a in mdp.actions if mdp.allowed[mdp.index(s), mdp.action_index(a)]}
+        for s in mdp.states
+    }
+    assert allowed == {
+        "C1": {"Study", "Facebook"},
+        "C2": {"Study", "Sleep"},
+        "C3": {"Study", "Pub"},
+        "FB": {"Facebook", "Quit"},
+        "Sleep": {"Sleep"},
+    }
+    np.testing.assert_array_equal(mdp.terminal, [0, 0, 0, 0, 1])
+    s, a = mdp.index("C3"), mdp.action_index("Pub")
+    np.testing.assert_array_equal(mdp.P[s, a], [0.2, 0.4, 0.4, 0, 0])
+    assert mdp.R[s, a] == 1.0
+
+
+def test_student_mdp_random_policy_values_as_printed():
+    mdp = examples.student_mdp()
+    V = dp.policy_evaluation(mdp, rl.uniform_policy(mdp))
+    np.testing.assert_array_equal(np.round(V, 1), [-1.3, 2.7, 7.4, -2.3, 0.0])
+
+
+def test_student_mdp_optimal_values_and_action_values():
+    mdp = examples.student_mdp()
+    result = dp.value_iteration(mdp)
+    np.testing.assert_allclose(result.V, [6, 8, 10, 6, 0], atol=1e-9)
+    q = {
+        (s, a): result.Q[mdp.index(s), mdp.action_index(a)]
+        for s in mdp.states
+        for a in mdp.actions
+        if mdp.allowed[mdp.index(s), mdp.action_index(a)]
+    }
+    expected = {
+        ("C1", "Study"): 6,
+        ("C1", "Facebook"): 5,
+        ("C2", "Study"): 8,
+        ("C2", "Sleep"): 0,
+        ("C3", "Study"): 10,
+        # Silver's slide prints 8.4, an arithmetic slip: 1 + .2*6 + .4*8 + .4*10 = 9.4.
+        ("C3", "Pub"): 9.4,
+        ("FB", "Facebook"): 5,
+        ("FB", "Quit"): 6,
+        ("Sleep", "Sleep"): 0,
+    }
+    assert q.keys() == expected.keys()
+    for key, value in expected.items():
+        assert q[key] == pytest.approx(value, abs=1e-9), key
+
+
+def test_random_walk_structure_and_true_values():
+    mdp = examples.random_walk()
+    assert mdp.states == ("L", "A", "B", "C", "D", "E", "R")
+    assert mdp.actions == ("left", "right")
+    np.testing.assert_array_equal(mdp.terminal, [1, 0, 0, 0, 0, 0, 1])
+    assert mdp.R[mdp.index("E"), 1] == 1.0 and mdp.R.sum() == 1.0
+    V = dp.policy_evaluation(mdp, rl.uniform_policy(mdp))
+    np.testing.assert_allclose(V, [0, 1 / 6, 2 / 6, 3 / 6, 4 / 6, 5 / 6, 0], atol=1e-9)
+
+
+# --- grid worlds --------------------------------------------------------------------
+
+FIG_4_1_LIMIT = [
+    [0, -14, -20, -22],
+    [-14, -18, -20, -20],
+    [-20, -20, -18, -14],
+    [-22, -20, -14, 0],
+]
+
+
+def test_gridworld_4x4_structure():
+    mdp = examples.gridworld_4x4()
+    assert mdp.states == tuple((r, c) for r in range(4) for c in range(4))
+    assert mdp.actions == ("up", "down", "right", "left") == grid.ACTIONS
+    assert mdp.gamma == 1.0
+    terminal = [s for s, t in zip(mdp.states, mdp.terminal, strict=True) if t]
+    assert terminal == [(0, 0), (3, 3)]
+    # Every transition from a non-terminal state pays -1.
+    np.testing.assert_array_equal(mdp.R[~mdp.terminal], -1.0)
+    assert transitions(mdp, (0, 1), "up") == {(0, 1): (1.0, -1.0)}
+    assert transitions(mdp, (0, 1), "left") == {(0, 0): (1.0, -1.0)}
+
+
+def test_gridworld_4x4_random_policy_values_figure_4_1():
+    mdp = examples.gridworld_4x4()
+    V = dp.policy_evaluation(mdp, rl.uniform_policy(mdp))
+    np.testing.assert_allclose(V.reshape(4, 4), FIG_4_1_LIMIT, atol=1e-8)
+
+
+FIG_3_2 = [
+    [3.3, 8.8, 4.4, 5.3, 1.5],
+    [1.5, 3.0, 2.3, 1.9, 0.5],
+    [0.1, 0.7, 0.7, 0.4, -0.4],
+    [-1.0, -0.4, -0.4, -0.6, -1.2],
+    [-1.9, -1.3, -1.2, -1.4, -2.0],
+]
+FIG_3_5 = [
+    [22.0, 24.4, 22.0, 19.4, 17.5],
+    [19.8, 22.0, 19.8, 17.8, 16.0],
+    [17.8, 19.8, 17.8, 16.0, 14.4],
+    [16.0, 17.8, 16.0, 14.4, 13.0],
+    [14.4, 16.0, 14.4, 13.0, 11.7],
+]
+
+
+def test_gridworld_5x5_structure():
+    mdp = examples.gridworld_5x5()
+    assert len(mdp.states) == 25 and not mdp.terminal.any() and mdp.gamma == 0.9
+    for action in grid.ACTIONS:
+        assert transitions(mdp, (0, 1), action) == {(4, 1): (1.0, 10.0)}
+        assert transitions(mdp, (0, 3), action) == {(2, 3): (1.0, 5.0)}
+    assert transitions(mdp, (4, 4), "down") == {(4, 4): (1.0, -1.0)}
+    assert transitions(mdp, (4, 4), "up") == {(3, 4): (1.0, 0.0)}
+
+
+def test_gridworld_5x5_random_policy_figure_3_2():
+    mdp = examples.gridworld_5x5()
+    V = mdp.mrp(rl.uniform_policy(mdp)).values()
+    np.testing.assert_array_equal(np.round(V, 1).reshape(5, 5), FIG_3_2)
+
+
+def test_gridworld_5x5_optimal_values_figure_3_5():
+    V = dp.value_iteration(examples.gridworld_5x5()).V
+    np.testing.assert_array_equal(np.round(V, 1).reshape(5, 5), FIG_3_5)
+
+
+FIG_17_3 = [
+    [0.812, 0.868, 0.918, 0.0],
+    [0.762, np.nan, 0.660, 0.0],
+    [0.705, 0.655, 0.611, 0.388],
+]
+
+
+def policy_of(mdp, pi):
+    """``{cell: action}`` of a deterministic policy, non-terminal cells only."""
+    return {
+        s: mdp.actions[a]
+        for s, a, t in zip(mdp.states, np.argmax(pi, axis=1), mdp.terminal, strict=True)
+        if not t
+    }
+
+
+def test_russell_norvig_4x3_structure():
+    mdp = examples.russell_norvig_4x3()
+    assert mdp.layout.shape == (3, 4)
+    assert mdp.layout.walls == {(1, 1)}
+    assert mdp.layout.start == (2, 0)
+    assert dict(mdp.layout.terminals) == {
+        (0, 3): pytest.approx(0.96),
+        (1, 3): pytest.approx(-1.04),
+    }
+    assert len(mdp.states) == 11 and (1, 1) not in mdp.states
+    assert mdp.states[:4] == ((0, 0), (0, 1), (0, 2), (0, 3))
+    # 0.8 intended, 0.1 each side; bumping into the wall (1, 1) stays.
+    assert transitions(mdp, (1, 2), "up") == {
+        (0, 2): (pytest.approx(0.8), pytest.approx(-0.04)),
+        (1, 2): (pytest.approx(0.1), pytest.approx(-0.04)),
+        (1, 3): (pytest.approx(0.1), pytest.approx(-1.04)),
+    }
+    assert transitions(mdp, (0, 2), "right") == {
+        (0, 3): (pytest.approx(0.8), pytest.approx(0.96)),
+        (0, 2): (pytest.approx(0.1), pytest.approx(-0.04)),
+        (1, 2): (pytest.approx(0.1), pytest.approx(-0.04)),
+    }
+
+
+def test_russell_norvig_4x3_utilities_figure_17_3():
+    mdp = examples.russell_norvig_4x3()
+    V = dp.value_iteration(mdp).V
+    np.testing.assert_array_equal(np.round(as_grid(mdp, V), 3), FIG_17_3)
+
+
+def test_aima_convention_is_needed_for_figure_17_3():
+    # Paying only +-1 on the move into an exit (not reward +- 1) misses AIMA's numbers.
+    mdp = grid.build(
+        examples.RUSSELL_NORVIG_4X3_MAP,
+        step_reward=-0.04,
+        terminals={"+": 1.0, "-": -1.0},
+        slip=0.2,
+    )
+    V = dp.value_iteration(mdp).V
+    assert round(V[mdp.index((2, 0))], 3) == 0.745 != 0.705
+
+
+def test_russell_norvig_4x3_optimal_policy_figure_17_2a():
+    mdp = examples.russell_norvig_4x3()
+    assert policy_of(mdp, dp.value_iteration(mdp).policy) == {
+        (0, 0): "right",
+        (0, 1): "right",
+        (0, 2): "right",
+        (1, 0): "up",
+        (1, 2): "up",
+        (2, 0): "up",
+        (2, 1): "left",
+        (2, 2): "left",
+        (2, 3): "left",
+    }
+
+
+def test_russell_norvig_4x3_policies_figure_17_2b():
+    # Quotes from AIMA 3rd ed. section 17.1 (Figure 17.2(b)'s regimes). Of its four
+    # boundaries we reproduce -0.0850 and -0.0221 (next test); we compute -1.6497 and
+    # -0.4526 where the 3rd edition prints -1.6284 and -0.4278, so the tests below
+    # stay well inside each regime.
+    # AIMA's text: "life is so painful that the agent heads straight for the nearest
+    # exit, even if the exit is worth -1" (R(s) < -1.6284).
+    pi = policy_of(
+        m := examples.russell_norvig_4x3(-2.0), dp.policy_iteration(m).policy
+    )
+    assert pi[(1, 2)] == "right" and pi[(2, 3)] == "up"
+    # "-0.4278 < R(s) < -0.0850 ... the agent takes the shortcut from (3,1)",
+    # AIMA's (x, y) for our (2, 2), and risks the -1 exit from (2, 3).
+    pi = policy_of(
+        m := examples.russell_norvig_4x3(-0.2), dp.policy_iteration(m).policy
+    )
+    assert pi[(2, 2)] == "up" and pi[(2, 3)] == "left"
+    # "-0.0221 < R(s) < 0 ... In (4,1) and (3,2), the agent heads directly away from
+    # the -1 state", AIMA's (x, y) for our (2, 3) and (1, 2).
+    pi = policy_of(
+        m := examples.russell_norvig_4x3(-0.01), dp.policy_iteration(m).policy
+    )
+    assert pi[(2, 3)] == "down" and pi[(1, 2)] == "left"
+
+
+@pytest.mark.parametrize(("boundary", "cell"), [(-0.0850, (2, 1)), (-0.0221, (2, 3))])
+def test_russell_norvig_4x3_regime_boundaries_match_aima(boundary, cell):
+    def action(reward):
+        mdp = examples.russell_norvig_4x3(reward)
+        return policy_of(mdp, dp.policy_iteration(mdp).policy)[cell]
+
+    assert action(boundary - 0.0005) != action(boundary + 0.0005)
+
+
+def test_lecture_maze_is_the_printed_array():
+    mdp = examples.lecture_maze()
+    layout = mdp.layout
+    assert layout.shape == (5, 5)
+    assert layout.start == (0, 0)
+    assert dict(layout.terminals) == {(4, 4): 1.0}
+    walls = np.argwhere(np.array(examples.LECTURE_MAZE_ARRAY) == 1)
+    assert layout.walls == {tuple(int(i) for i in w) for w in walls}
+    assert examples.LECTURE_MAZE_ARRAY[0] == (2, 0, 0, 0, 0)
+    assert examples.LECTURE_MAZE_ARRAY[4] == (0, 0, 0, 1, 3)
+    assert mdp.gamma == 0.95 and len(mdp.states) == 25 - 8
+
+
+def test_lecture_maze_rewards():
+    mdp = examples.lecture_maze()
+    assert transitions(mdp, (3, 4), "down") == {(4, 4): (1.0, 1.0)}
+    assert transitions(mdp, (0, 0), "right") == {(0, 1): (1.0, -0.1)}
+    assert transitions(mdp, (0, 1), "down") == {(0, 1): (1.0, -0.1)}  # wall
+    np.testing.assert_array_equal(mdp.terminal, [s == (4, 4) for s in mdp.states])
+
+
+def test_assignment_grid():
+    mdp = examples.assignment_grid()
+    layout = mdp.layout
+    assert layout.shape == (10, 10) and layout.start == (0, 0) and not layout.walls
+    assert dict(layout.terminals) == {
+        (1, 1): -1.0,
+        (8, 8): -1.0,
+        (9, 9): -1.0,
+        (2, 2): 1.0,
+        (3, 8): 1.0,  # the lecture's goal (x, y) = (8, 3)
+    }
+    assert transitions(mdp, (3, 7), "right") == {(3, 8): (1.0, 1.0)}
+    assert transitions(mdp, (0, 1), "down") == {(1, 1): (1.0, -1.0)}
+    assert transitions(mdp, (0, 9), "right") == {(0, 9): (1.0, 0.0)}
+    assert mdp.terminal.sum() == 5
+
+
+def test_windy_gridworld():
+    mdp = examples.windy_gridworld()
+    assert mdp.layout.shape == (7, 10) and mdp.layout.start == (3, 0)
+    assert mdp.layout.wind == (0, 0, 0, 1, 1, 1, 2, 2, 1, 0)
+    assert dict(mdp.layout.terminals) == {(3, 7): -1.0}
+    # The wind of the column left: from column 6 (wind 2) moving right.
+    assert transitions(mdp, (3, 6), "right") == {(1, 7): (1.0, -1.0)}
+    assert transitions(mdp, (3, 2), "right") == {(3, 3): (1.0, -1.0)}
+    assert transitions(mdp, (0, 5), "right") == {(0, 6): (1.0, -1.0)}  # top edge
+    assert transitions(mdp, (6, 7), "up") == {(3, 7): (1.0, -1.0)}  # 1 + 2 into G
+    assert transitions(mdp, (5, 7), "up") == {(2, 7): (1.0, -1.0)}  # blown past G
+    V = dp.value_iteration(mdp).V
+    assert V[mdp.index((3, 0))] == -15.0
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        examples.sleep_run_icecream,
+        examples.student_chain,
+        examples.student_mrp,
+        examples.student_mdp,
+        examples.random_walk,
+        examples.gridworld_4x4,
+        examples.gridworld_5x5,
+        examples.russell_norvig_4x3,
+        examples.lecture_maze,
+        examples.assignment_grid,
+        examples.windy_gridworld,
+    ],
+)
+def test_each_call_returns_a_fresh_model(make):
+    assert make() is not make()
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        examples.gridworld_4x4,
+        examples.gridworld_5x5,
+        examples.russell_norvig_4x3,
+        examples.lecture_maze,
+        examples.assignment_grid,
+        examples.windy_gridworld,
+    ],
+)
+def test_grid_examples_are_row_major_grid_mdps(make):
+    mdp = make()
+    assert isinstance(mdp, grid.GridMDP) and isinstance(mdp, rl.MDP)
+    assert mdp.states == tuple(sorted(mdp.states)) == mdp.layout.cells
+    assert mdp.actions == grid.ACTIONS
+    np.testing.assert_array_equal(
+        mdp.terminal, [s in mdp.layout.terminals for s in mdp.states]
+    )
+    np.testing.assert_allclose(np.einsum("sat,sat->sa", mdp.P, mdp.reward), mdp.R)
+
+
+# --- the grid builder ---------------------------------------------------------------
+
+
+def test_parse_reads_the_map():
+    layout = grid.parse(
+        """
+        S.#
+        .G.
+        """,
+        terminals={"G": 2.0},
+    )
+    assert layout.rows == ("S.#", ".G.")
+    assert layout.shape == (2, 3)
+    assert layout.start == (0, 0)
+    assert layout.walls == {(0, 2)}
+    assert dict(layout.terminals) == {(1, 1): 2.0}
+    assert layout.cells == ((0, 0), (0, 1), (1, 0), (1, 1), (1, 2))
+    assert layout.char((1, 1)) == "G"
+    assert grid.parse(["S.", ".."]).rows == ("S.", "..")
+
+
+def test_slip_probabilities():
+    mdp = grid.build("...\n...\n...", slip=0.5)
+    s = {t: (p, r) for t, (p, r) in transitions(mdp, (1, 1), "up").items()}
+    assert s == {(0, 1): (0.5, 0.0), (1, 2): (0.25, 0.0), (1, 0): (0.25, 0.0)}
+    corner = transitions(mdp, (0, 0), "up")  # up and left bump, right moves
+    assert corner == {(0, 0): (0.75, 0.0), (0, 1): (0.25, 0.0)}
+
+
+def test_off_grid_reward_applies_to_walls_and_edges():
+    mdp = grid.build(".#", step_reward=-1.0, off_grid_reward=-5.0)
+    assert transitions(mdp, (0, 0), "right") == {(0, 0): (1.0, -5.0)}
+    assert transitions(mdp, (0, 0), "up") == {(0, 0): (1.0, -5.0)}
+
+
+def test_conditional_reward_when_outcomes_share_a_next_state():
+    # From (0, 0) with wind 1 in column 0, "down" with slip 0.5: down then blown back
+    # to (0, 0) (prob 0.5, a move, -1), left bumps and stays (0.25, -5), right moves
+    # to (0, 1) (0.25, -1). r(s, a, s') is the conditional mean E[R | s, a, s'].
+    mdp = grid.build(
+        "..\n..", step_reward=-1.0, off_grid_reward=-5.0, slip=0.5, wind=[1, 0]
+    )
+    out = transitions(mdp, (0, 0), "down")
+    assert out.keys() == {(0, 0), (0, 1)}
+    assert out[(0, 0)] == (0.75, pytest.approx((0.5 * -1 + 0.25 * -5) / 0.75))
+    assert out[(0, 1)] == (0.25, -1.0)
+    assert mdp.R[0, 1] == pytest.approx(0.5 * -1 + 0.25 * -5 + 0.25 * -1)
+
+
+@pytest.mark.parametrize(
+    ("text_map", "kwargs", "error", "match"),
+    [
+        ("..\n...", {}, ValueError, "ragged"),
+        ("", {}, ValueError, "empty"),
+        ("S?", {}, ValueError, r"unknown map characters \['\?'\]"),
+        ("SS", {}, ValueError, "2 start cells"),
+        ("##", {}, ValueError, "only walls"),
+        (
+            "S.",
+            {"terminals": {"G": 1.0}},
+            ValueError,
+            "'G' is declared but does not appear",
+        ),
+        ("SG", {"terminals": {"GG": 1.0}}, ValueError, "single map characters"),
+        ("S.", {"terminals": {".": 1.0}}, ValueError, "reserved character '.'"),
+        ("SG", {"terminals": {"G": "one"}}, TypeError, "must be a real number"),
+        ("SG", {"terminals": {"G": float("inf")}}, ValueError, "must be finite"),
+        ("SG", {"terminals": ["G"]}, TypeError, "terminals must be a mapping"),
+        ("SAa", {"teleports": {"A": ("b", 1.0)}}, ValueError, "exactly once"),
+        ("SAaa", {"teleports": {"A": ("a", 1.0)}}, ValueError, "exactly once"),
+        ("SAa", {"teleports": {"A": "a"}}, TypeError, "must be a pair"),
+        ("S.", {"wind": [0]}, ValueError, "wind has 1 entries but the map has 2"),
+        ("S.", {"wind": [0, -1]}, ValueError, "wind strength must be >= 0"),
+        ("S.", {"wind": [0, 1.5]}, TypeError, "wind strength must be an integer"),
+        ("S.", {"slip": 1.5}, ValueError, r"slip must be in \[0, 1\]"),
+        ("S.", {"slip": -0.1}, ValueError, r"slip must be in \[0, 1\]"),
+        ("S.", {"step_reward": None}, TypeError, "step_reward must be a real number"),
+        ("S.", {"gamma": 2.0}, ValueError, r"gamma must be in \[0, 1\]"),
+    ],
+)
+def test_build_rejects_bad_input(text_map, kwargs, error, match):
+    with pytest.raises(error, match=match):
+        grid.build(text_map, **kwargs)
+
+
+def test_build_rejects_a_map_that_is_not_text():
+    with pytest.raises(TypeError, match="the map must be a string"):
+        grid.build(42)
+
+
+def test_grid_mdp_checks_its_reward_table():
+    mdp = examples.gridworld_4x4()
+    bad = np.array(mdp.reward)
+    bad[1, 0, 1] = 7.0
+    with pytest.raises(
+        ValueError, match=r"reward does not average to R at \(s=\(0, 1\), a='up'\)"
+    ):
+        grid.GridMDP(
+            mdp.P,
+            mdp.R,
+            1.0,
+            states=mdp.states,
+            actions=mdp.actions,
+            terminal=mdp.terminal,
+            layout=mdp.layout,
+            reward=bad,
+        )
+    with pytest.raises(TypeError, match="layout must be a GridLayout"):
+        grid.GridMDP(mdp.P, mdp.R, 1.0, states=mdp.states, reward=mdp.reward)
