@@ -6,7 +6,8 @@ are built on it. Importing the package registers its gymnasium environments
 (:mod:`rlnotes.envs`), e.g. ``gymnasium.make("rlnotes/Maze-5x5-v0")``.
 """
 
-from . import dp, envs, examples, grid, plotting
+from . import agents, dp, envs, examples, grid, loop, mc, plotting, schedules, td
+from .loop import run_episodes
 from .models import MDP, MRP, MarkovChain, q_from_v
 from .policies import (
     check_policy,
@@ -20,6 +21,7 @@ __all__ = [
     "MDP",
     "MRP",
     "MarkovChain",
+    "agents",
     "check_policy",
     "deterministic_policy",
     "discounted_return",
@@ -28,9 +30,14 @@ __all__ = [
     "examples",
     "greedy_policy",
     "grid",
+    "loop",
+    "mc",
     "plotting",
     "q_from_v",
     "returns",
+    "run_episodes",
+    "schedules",
+    "td",
     "uniform_policy",
 ]
 

@@ -1,0 +1,382 @@
+"""Tabular agents: textbook behaviour (S&B Examples 6.5, 6.6), the lecture's maze,
+the template API (SARSA's next action, traces, schedules) and input validation."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import rlnotes as rl
+from rlnotes import agents as A
+from rlnotes.loop import rollout
+
+SEEDS = range(5)
+
+
+def train(cls, env_id, episodes, seed, lr=0.5, discount=1.0, **kwargs):
+    env = gym.make(env_id)
+    agent = cls(lr, discount, n_actions=4, epsilon=0.1, seed=seed, **kwargs)
+    frame = rl.run_episodes(agent, env, episodes, seed=seed)
+    return agent, env, frame
+
+
+def greedy_states(agent, env, max_steps=100):
+    """The states visited by the greedy policy from the start (start included)."""
+    agent.epsilon = 0.0
+    steps = list(rollout(env, agent.predict, max_steps=max_steps))
+    return [steps[0].s] + [step.s1 for step in steps]
+
+
+# -- Sutton & Barto Example 6.6: cliff walking -----------------------------------------
+@pytest.fixture(scope="module")
+def cliff():
+    runs = {}
+    for cls in (A.QLearningAgent, A.SarsaAgent):
+        runs[cls] = [train(cls, "CliffWalking-v1", 500, seed) for seed in SEEDS]
+    return runs
+
+
+def test_q_learning_greedy_path_is_the_cliff_edge(cliff):
+    edge = [36, 24, *range(25, 36), 47]  # up, right along row 2, down to the goal
+    for agent, env, _ in cliff[A.QLearningAgent]:
+        assert greedy_states(agent, env) == edge  # 13 steps
+
+
+def test_sarsa_takes_the_safer_longer_path(cliff):
+    for agent, env, _ in cliff[A.SarsaAgent]:
+        path = greedy_states(agent, env)
+        assert path[-1] == 47 and 13 < len(path) - 1 < 100
+        assert min(path) < 12  # up to the top row, two rows away from the cliff
+
+
+def test_sarsa_online_return_is_higher_than_q_learning(cliff):
+    """Figure 6.4: about -25 for SARSA, about -50 for Q-learning (it falls off)."""
+    last = {
+        cls: np.mean([frame["return"].iloc[-100:].mean() for *_, frame in runs])
+        for cls, runs in cliff.items()
+    }
+    assert last[A.SarsaAgent] > last[A.QLearningAgent]
+    assert -30 < last[A.SarsaAgent] < -20
+    assert -60 < last[A.QLearningAgent] < -40
+
+
+# -- Sutton & Barto Example 6.5: windy gridworld ---------------------------------------
+@pytest.fixture(scope="module")
+def windy():
+    runs = {}
+    for cls in (A.QLearningAgent, A.SarsaAgent):
+        runs[cls] = [train(cls, "rlnotes/WindyGridworld-v0", 500, s) for s in SEEDS]
+    return runs
+
+
+@pytest.fixture(scope="module")
+def epsilon_greedy_optimum():
+    """Expected episode length of the epsilon-greedy optimal policy (the book's 17)."""
+    mdp = rl.examples.windy_gridworld()
+    Q = rl.dp.value_iteration(mdp).Q
+    best = Q == Q.max(axis=1, keepdims=True)
+    pi = 0.1 / 4 + 0.9 * best / best.sum(axis=1, keepdims=True)
+    V = rl.dp.policy_evaluation(mdp, pi)
+    return -V[mdp.index((3, 0))]
+
+
+def test_epsilon_greedy_optimum_is_about_17(epsilon_greedy_optimum):
+    assert epsilon_greedy_optimum == pytest.approx(17.05, abs=0.01)
+
+
+def test_q_learning_finds_the_15_step_path_in_the_wind(windy, epsilon_greedy_optimum):
+    for agent, env, _ in windy[A.QLearningAgent]:
+        assert len(greedy_states(agent, env)) - 1 == 15
+    online = np.mean(
+        [f["steps"].iloc[-100:].mean() for *_, f in windy[A.QLearningAgent]]
+    )
+    assert online == pytest.approx(epsilon_greedy_optimum, abs=0.5)
+
+
+def test_sarsa_episodes_settle_a_few_steps_above_15(windy, epsilon_greedy_optimum):
+    # No epsilon-soft policy averages fewer steps than the optimum's 17.05; with the
+    # constant alpha = 0.5 SARSA's estimates keep moving and it averages about 21.
+    online = np.mean([f["steps"].iloc[-100:].mean() for *_, f in windy[A.SarsaAgent]])
+    assert epsilon_greedy_optimum < online < 23
+    for agent, env, _ in windy[A.SarsaAgent]:
+        assert 15 <= len(greedy_states(agent, env)) - 1 < 20
+
+
+# -- every agent on the lecture's maze -------------------------------------------------
+MAZE_AGENTS = [
+    (A.QLearningAgent, {}),
+    (A.SarsaAgent, {}),
+    (A.ExpectedSarsaAgent, {}),
+    (A.DoubleQLearningAgent, {}),
+    # Traces spread each error over many pairs: a smaller step size.
+    (A.SarsaLambdaAgent, {"lr": 0.3, "lam": 0.9}),
+    (A.SarsaLambdaAgent, {"lr": 0.3, "lam": 0.9, "trace": "replacing"}),
+    (A.WatkinsQLambdaAgent, {"lr": 0.3, "lam": 0.9}),
+    # Truncated episodes are discarded, so untried actions must not look better
+    # than tried ones: start at the worst return, -0.1 / (1 - 0.95) = -2.
+    (A.MonteCarloControlAgent, {"lr": None, "initial_value": -2.0}),
+]
+
+
+@pytest.mark.parametrize(("cls", "kwargs"), MAZE_AGENTS)
+def test_every_agent_finds_the_8_step_path_through_the_maze(cls, kwargs):
+    kwargs = {"lr": 0.5, **kwargs}
+    for seed in range(3):
+        agent, env, _ = train(
+            cls, "rlnotes/Maze-5x5-v0", 200, seed, discount=0.95, **kwargs
+        )
+        path = greedy_states(agent, env)
+        assert path[-1] == (4, 4) and len(path) - 1 == 8
+
+
+def test_shortest_path_memory_agent_goes_straight_to_a_remembered_goal():
+    env = gym.make("rlnotes/Assignment-v0")
+    agent = A.ShortestPathMemoryAgent(seed=3)
+    frame = rl.run_episodes(agent, env, 30, seed=3)
+    assert agent.goals <= {(2, 2), (3, 8)}  # goals only, never the obstacles
+    first = frame.index[frame["return"] > 0][0]
+    goal = agent.selected_goal
+    later = frame.iloc[first + 1 :]
+    assert (later["steps"] == goal[0] + goal[1]).all()  # Manhattan distance from (0, 0)
+    assert (later["return"] == 1).all()
+
+
+def test_shortest_path_memory_agent_directions():
+    agent = A.ShortestPathMemoryAgent()
+    agent.learn((2, 1), A.RIGHT, 1.0, (2, 2), True)
+    agent.learn((5, 5), A.UP, -1.0, (4, 5), True)  # an obstacle is not a goal
+    assert agent.goals == {(2, 2)}
+    moves = {(0, 2): A.DOWN, (3, 2): A.UP, (2, 0): A.RIGHT, (2, 5): A.LEFT}
+    assert {s: agent.predict(s) for s in moves} == moves
+    assert (A.UP, A.DOWN, A.RIGHT, A.LEFT) == tuple(
+        rl.grid.ACTIONS.index(a) for a in ("up", "down", "right", "left")
+    )
+
+
+# -- the update rules, one transition at a time ----------------------------------------
+def test_sarsa_bootstraps_from_the_action_it_takes_next():
+    sarsa = A.SarsaAgent(0.5, 1.0, n_actions=2, epsilon=1.0, seed=0)
+    q = A.QLearningAgent(0.5, 1.0, n_actions=2, epsilon=1.0, seed=0)
+    taken = set()
+    for s in range(20):
+        for agent in (sarsa, q):
+            agent.Q[100 + s] = [0.0, 10.0]
+            agent.learn(s, 0, 1.0, 100 + s, False)
+        a1 = sarsa.predict(100 + s)
+        taken.add(a1)
+        assert sarsa.Q[s][0] == 0.5 * (1.0 + [0.0, 10.0][a1])
+        assert q.Q[s][0] == 0.5 * (1.0 + 10.0)
+    assert taken == {0, 1}
+
+
+def test_sarsa_pending_action_is_only_used_for_its_state():
+    agent = A.SarsaAgent(0.5, 1.0, n_actions=4, epsilon=0.0, seed=0)
+    agent.Q[1] = [0, 0, 5, 0]
+    agent.Q[2] = [0, 7, 0, 0]
+    agent.learn(0, 0, 0.0, 1, False)  # pending: action 2 in state 1
+    assert agent.predict(2) == 1
+    agent.Q[1] = [9, 0, 0, 0]
+    assert agent.predict(1) == 0  # the pending action was dropped
+
+
+def test_terminal_transitions_do_not_bootstrap():
+    for cls in (A.QLearningAgent, A.SarsaAgent, A.ExpectedSarsaAgent):
+        agent = cls(0.5, 1.0, n_actions=2, seed=0)
+        agent.Q["end"] = [100.0, 100.0]
+        agent.learn("s", 1, -1.0, "end", True)
+        assert agent.Q["s"][1] == -0.5
+
+
+def test_expected_sarsa_target_is_the_policy_average():
+    agent = A.ExpectedSarsaAgent(1.0, 0.5, n_actions=3, epsilon=0.3, seed=0)
+    agent.Q[1] = [1.0, 4.0, 4.0]  # two greedy actions share 1 - epsilon
+    agent.learn(0, 2, 1.0, 1, False)
+    expected = (0.1 * 1 + (0.1 + 0.35) * 4 * 2) * 0.5 + 1.0
+    assert agent.Q[0][2] == pytest.approx(expected)
+
+
+def test_double_q_q_is_the_mean_of_its_two_tables():
+    agent = A.DoubleQLearningAgent(0.5, 0.9, n_actions=2, seed=1)
+    for k in range(10):
+        agent.learn(k % 3, k % 2, 1.0, (k + 1) % 3, k == 9)
+    assert len(agent.QA) and len(agent.QB)
+    for s in agent.Q:
+        np.testing.assert_allclose(agent.Q[s], (agent.QA[s] + agent.QB[s]) / 2)
+    assert not all(np.array_equal(agent.QA[s], agent.QB[s]) for s in agent.Q)
+
+
+def _two_steps(cls, next_action):
+    """Change of Q(s0, 0) from the last update of s0 -0-> s1 -next_action-> end.
+
+    Greedy in s1 is action 0; epsilon = 1 and a search over seeds make the agent
+    pick ``next_action`` as its next action in ``learn``.
+    """
+    for seed in range(100):
+        agent = cls(0.5, 1.0, n_actions=2, lam=1.0, epsilon=1.0, seed=seed)
+        agent.Q["s1"] = [1.0, 0.0]
+        agent.learn("s0", 0, 0.0, "s1", False)
+        if agent.predict("s1") == next_action:
+            break
+    before = agent.Q["s0"][0]
+    agent.learn("s1", next_action, 2.0, "end", True)
+    return agent.Q["s0"][0] - before
+
+
+def test_watkins_cuts_traces_after_an_exploratory_action():
+    assert _two_steps(A.WatkinsQLambdaAgent, next_action=1) == 0.0
+    assert _two_steps(A.WatkinsQLambdaAgent, next_action=0) == 0.5  # 0.5 * (2 - 1)
+    assert _two_steps(A.SarsaLambdaAgent, next_action=1) == 1.0  # 0.5 * (2 - 0)
+
+
+def test_sarsa_lambda_traces_accumulating_and_replacing():
+    for trace, expected in (("accumulating", 0.5 * (1 + 0.5)), ("replacing", 0.5)):
+        agent = A.SarsaLambdaAgent(0.5, 1.0, n_actions=1, lam=0.5, trace=trace)
+        agent.learn("s", 0, 0.0, "s", False)  # delta 0: only the trace grows
+        agent.learn("s", 0, 1.0, "end", True)  # delta 1 with E(s, 0) = expected / lr
+        assert agent.Q["s"][0] == pytest.approx(expected)
+        assert agent.E == {}
+
+
+def test_monte_carlo_control_sample_means_and_truncation():
+    agent = A.MonteCarloControlAgent(None, 0.5, n_actions=2, seed=0)
+    agent.learn("a", 0, 1.0, "b", False)
+    agent.learn("b", 1, 2.0, "a", False)
+    agent.learn("a", 0, 4.0, "end", True)
+    # every visit: returns 1 + 0.5*2 + 0.25*4 = 3 and 4 from "a"; 2 + 0.5*4 from "b"
+    assert agent.Q["a"][0] == 3.5 and agent.Q["b"][1] == 4.0
+    agent.learn("a", 0, 100.0, "b", False)
+    agent.end_episode()  # truncated: no return, nothing learned
+    assert agent.Q["a"][0] == 3.5 and agent.N["a"][0] == 2
+
+
+# -- API: states, ties, epsilon and schedules ------------------------------------------
+def test_states_numpy_values_are_the_same_keys():
+    agent = A.QLearningAgent(0.5, 1.0, n_actions=2)
+    agent.learn(np.array([0, 1]), np.int64(1), np.float32(1.0), np.array([0, 2]), False)
+    assert (0, 1) in agent.Q and agent.Q[(0, 1)][1] == 0.5
+    agent.learn(np.int64(3), 0, 1.0, 4, np.bool_(True))
+    assert agent.Q[3][0] == 0.5 and agent.Q[np.int64(3)] is agent.Q[3]
+    assert A.state_key(np.array([[1, 2], [3, 4]])) == ((1, 2), (3, 4))
+    with pytest.raises(TypeError, match="state must be hashable"):
+        agent.predict({"x": 1})
+
+
+def test_unseen_states_read_as_initial_value_without_being_added():
+    agent = A.QLearningAgent(0.5, 1.0, n_actions=3, initial_value=2.5, epsilon=0)
+    agent.predict("new")
+    assert "new" not in agent.Q
+    np.testing.assert_array_equal(agent.Q["new"], [2.5, 2.5, 2.5])
+    assert "new" in agent.Q
+    np.testing.assert_array_equal(
+        agent.Q.to_array(["new", "other"]), np.full((2, 3), 2.5)
+    )
+
+
+def test_ties_are_broken_at_random_with_the_agents_generator():
+    picks = [A.QLearningAgent(0.5, 1.0, n_actions=4, epsilon=0, seed=7) for _ in "ab"]
+    a, b = ([agent.predict(0) for _ in range(40)] for agent in picks)
+    assert a == b and set(a) == {0, 1, 2, 3}
+    agent = A.QLearningAgent(0.5, 1.0, n_actions=4, epsilon=0, seed=7)
+    agent.Q[0] = [0, 1, 0, 1]
+    assert {agent.predict(0) for _ in range(40)} == {1, 3}
+
+
+def test_epsilon_zero_is_greedy_and_one_is_uniform():
+    agent = A.QLearningAgent(0.5, 1.0, n_actions=3, epsilon=0.0, seed=0)
+    agent.Q[0] = [0, 0, 1]
+    assert {agent.predict(0) for _ in range(50)} == {2}
+    agent.epsilon = 1.0
+    counts = np.bincount([agent.predict(0) for _ in range(3000)], minlength=3)
+    assert counts.min() > 900
+
+
+def test_schedules_values():
+    linear = A.LinearDecay(start=1.0, end=0.0, steps=100)  # the lecture's intent
+    assert [linear(k) for k in (0, 50, 100, 500)] == [1.0, 0.5, 0.0, 0.0]
+    exponential = A.ExponentialDecay(start=1.0, decay=0.5, end=0.1)
+    assert [exponential(k) for k in (0, 1, 2, 10)] == [1.0, 0.5, 0.25, 0.1]
+    assert A.Constant(0.2)(1000) == 0.2
+
+
+def test_schedule_advances_per_finished_episode():
+    env = gym.make("rlnotes/Maze-5x5-v0")
+    schedule = A.LinearDecay(start=1.0, end=0.0, steps=10)
+    agent = A.QLearningAgent(0.5, 0.95, n_actions=4, epsilon=schedule, seed=0)
+    assert agent.epsilon == 1.0 and agent.schedule is schedule
+    rl.run_episodes(agent, env, 4, max_steps=5, seed=0)  # truncated episodes count
+    assert agent.episode == 4 and agent.epsilon == pytest.approx(0.6)
+    rl.run_episodes(agent, env, 3, learn=False)  # evaluation does not advance it
+    assert agent.episode == 4
+    agent.epsilon = 0.0
+    assert agent.epsilon == 0.0 and isinstance(agent.schedule, A.Constant)
+
+
+# -- bad input -------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    ("kwargs", "error", "match"),
+    [
+        ({"lr": 0.0}, ValueError, r"lr must be in \(0, 1\]"),
+        ({"lr": 1.5}, ValueError, r"lr must be in \(0, 1\]"),
+        ({"lr": "0.5"}, TypeError, "lr must be a real number"),
+        ({"lr": None}, TypeError, "lr must be a real number"),
+        ({"discount": -0.1}, ValueError, r"discount must be in \[0, 1\]"),
+        ({"discount": 1.01}, ValueError, r"discount must be in \[0, 1\]"),
+        ({"epsilon": 1.5}, ValueError, r"epsilon must be in \[0, 1\]"),
+        ({"epsilon": -0.1}, ValueError, r"epsilon must be in \[0, 1\]"),
+        ({"epsilon": "x"}, TypeError, "epsilon must be a real number"),
+        ({"epsilon": lambda k: 0.1}, TypeError, "schedule from rlnotes.schedules"),
+        ({"n_actions": 0}, ValueError, "n_actions must be >= 1"),
+        ({"n_actions": 2.5}, TypeError, "n_actions must be an integer"),
+        ({"n_actions": True}, TypeError, "n_actions must be an integer"),
+        ({"initial_value": np.nan}, ValueError, "initial_value contains NaN"),
+    ],
+)
+def test_constructor_validation(kwargs, error, match):
+    args = {"lr": 0.5, "discount": 0.9, "n_actions": 4, **kwargs}
+    with pytest.raises(error, match=match):
+        A.QLearningAgent(args.pop("lr"), args.pop("discount"), **args)
+
+
+def test_n_actions_is_required():
+    with pytest.raises(TypeError, match="n_actions"):
+        A.SarsaAgent(0.5, 0.9)
+
+
+def test_lambda_and_trace_validation():
+    for lam in (-0.1, 1.1):
+        with pytest.raises(ValueError, match=r"lam must be in \[0, 1\]"):
+            A.SarsaLambdaAgent(0.5, 0.9, n_actions=2, lam=lam)
+    with pytest.raises(ValueError, match="trace must be 'accumulating' or 'replacing'"):
+        A.WatkinsQLambdaAgent(0.5, 0.9, n_actions=2, trace="dutch")
+    assert A.MonteCarloControlAgent(None, 0.9, n_actions=2).lr is None
+
+
+@pytest.mark.parametrize(
+    ("a", "r", "t", "error", "match"),
+    [
+        (4, 0.0, False, ValueError, r"action must be in \[0, 3\], got 4"),
+        (-1, 0.0, False, ValueError, r"action must be in \[0, 3\], got -1"),
+        (1.0, 0.0, False, TypeError, "action must be an integer"),
+        (True, 0.0, False, TypeError, "action must be an integer"),
+        ("up", 0.0, False, TypeError, "action must be an integer"),
+        (1, float("nan"), False, ValueError, "reward must be finite, got nan"),
+        (1, "1", False, TypeError, "reward must be a real number"),
+        (1, 0.0, 1, TypeError, r"t \(terminated\) must be a bool"),
+        (1, 0.0, None, TypeError, r"t \(terminated\) must be a bool"),
+    ],
+)
+def test_learn_validation(a, r, t, error, match):
+    agent = A.SarsaAgent(0.5, 0.9, n_actions=4)
+    with pytest.raises(error, match=match):
+        agent.learn(0, a, r, 1, t)
+    assert len(agent.Q) == 0
+
+
+def test_schedule_validation():
+    with pytest.raises(ValueError, match="steps must be >= 1"):
+        A.LinearDecay(start=1.0, end=0.1, steps=0)
+    with pytest.raises(ValueError, match=r"start must be in \[0, 1\]"):
+        A.LinearDecay(start=2.0, end=0.1, steps=10)
+    with pytest.raises(ValueError, match=r"decay must be in \(0, 1\]"):
+        A.ExponentialDecay(start=1.0, decay=0.0)
+    with pytest.raises(TypeError, match="end must be a real number"):
+        A.ExponentialDecay(start=1.0, decay=0.5, end=None)

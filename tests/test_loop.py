@@ -1,0 +1,190 @@
+"""run_episodes: the record it returns, truncation, evaluation and seeding."""
+
+import gymnasium as gym
+import numpy as np
+import pandas as pd
+import pytest
+
+import rlnotes as rl
+from rlnotes import agents as A
+from rlnotes.loop import Transition, rollout
+
+RIGHT = 1  # in the random walk
+
+
+class Scripted:
+    """The assignment's template agent, without ``end_episode``: a fixed action."""
+
+    def __init__(self, action):
+        self.action, self.seen = action, []
+
+    def predict(self, s):
+        return self.action
+
+    def learn(self, s, a, r, s1, t):
+        self.seen.append((s, a, r, s1, t))
+
+
+class Counting(A.SarsaAgent):
+    """SARSA that records when ``end_episode`` is called."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.ends = 0
+
+    def end_episode(self):
+        self.ends += 1
+        super().end_episode()
+
+
+def test_columns_dtypes_and_values():
+    env = gym.make("rlnotes/RandomWalk-v0")
+    agent = Scripted(RIGHT)
+    frame = rl.run_episodes(agent, env, 3)
+    assert list(frame.columns) == [
+        "episode",
+        "steps",
+        "return",
+        "terminated",
+        "truncated",
+    ]
+    assert frame.dtypes.to_dict() == {
+        "episode": np.dtype("int64"),
+        "steps": np.dtype("int64"),
+        "return": np.dtype("float64"),
+        "terminated": np.dtype("bool"),
+        "truncated": np.dtype("bool"),
+    }
+    assert frame.to_dict("list") == {
+        "episode": [0, 1, 2],
+        "steps": [3, 3, 3],  # C -> D -> E -> right end
+        "return": [1.0, 1.0, 1.0],
+        "terminated": [True, True, True],
+        "truncated": [False, False, False],
+    }
+    assert agent.seen[:3] == [
+        (3, 1, 0.0, 4, False),
+        (4, 1, 0.0, 5, False),
+        (5, 1, 1.0, 6, True),
+    ]
+
+
+def test_return_is_the_undiscounted_sum_on_the_cliff():
+    env = gym.make("CliffWalking-v1")
+    agent = A.QLearningAgent(0.5, 1.0, n_actions=4, epsilon=1.0, seed=0)
+    frame = rl.run_episodes(agent, env, 5, seed=0)
+    # -1 per step, -100 (instead of -1) per fall into the cliff
+    falls = (-frame["return"] - frame["steps"]) / 99
+    assert np.allclose(falls, np.round(falls)) and frame["terminated"].all()
+
+
+def test_max_steps_truncates_and_ends_the_episode():
+    env = gym.make("CliffWalking-v1")
+    agent = Counting(0.5, 1.0, n_actions=4, epsilon=1.0, seed=0)
+    frame = rl.run_episodes(agent, env, 4, max_steps=10, seed=0)
+    assert (frame["steps"] == 10).all() and frame["truncated"].all()
+    assert not frame["terminated"].any()
+    assert agent.ends == 4 and agent.episode == 4
+    assert agent._pending is None  # the next action chosen in learn was dropped
+
+
+def test_time_limit_truncation_from_the_environment():
+    env = gym.make("CliffWalking-v1", max_episode_steps=7)
+    agent = Counting(0.5, 1.0, n_actions=4, epsilon=1.0, seed=0)
+    frame = rl.run_episodes(agent, env, 3)
+    assert (frame["steps"] == 7).all() and frame["truncated"].all()
+    assert agent.ends == 3
+
+
+def test_truncated_step_bootstraps_terminal_step_does_not():
+    env = gym.make("rlnotes/RandomWalk-v0")
+    agent = A.QLearningAgent(1.0, 1.0, n_actions=2, epsilon=0.0, seed=0)
+    agent.Q[3] = [0.0, 1.0]  # go right from C
+    agent.Q[4] = [0.0, 0.25]
+    frame = rl.run_episodes(agent, env, 1, max_steps=1)  # C -> D, then time is up
+    assert frame["truncated"][0] and not frame["terminated"][0]
+    assert agent.Q[3][1] == 0.25  # lr = 1: Q(C, right) = 0 + max Q(D)
+    agent.Q[5] = [0.0, 1.0]
+    agent.Q[6] = [5.0, 5.0]  # never used: the right end is terminal
+    agent.Q[4] = [0.0, 1.0]
+    rl.run_episodes(agent, env, 1)
+    assert agent.Q[5][1] == 1.0
+
+
+def test_episodes_ending_on_the_last_allowed_step_are_terminated_not_truncated():
+    env = gym.make("rlnotes/RandomWalk-v0")
+    frame = rl.run_episodes(Scripted(RIGHT), env, 2, max_steps=3)
+    assert frame["terminated"].all() and not frame["truncated"].any()
+
+
+def test_learn_false_changes_nothing():
+    env = gym.make("rlnotes/Maze-5x5-v0")
+    agent = A.SarsaLambdaAgent(0.5, 0.95, n_actions=4, epsilon=0.2, seed=0)
+    rl.run_episodes(agent, env, 20, seed=0)
+    snapshot = {s: q.copy() for s, q in agent.Q.items()}
+    episode = agent.episode
+    frame = rl.run_episodes(agent, env, 5, learn=False)
+    assert len(frame) == 5
+    assert agent.Q.keys() == snapshot.keys()
+    for s, q in snapshot.items():
+        np.testing.assert_array_equal(agent.Q[s], q)
+    assert agent.episode == episode and agent.E == {}
+
+
+def test_seeds_make_runs_reproducible():
+    def run(agent_seed, env_seed):
+        env = gym.make("rlnotes/GridWorld4x3-v0")  # slippery: the env's RNG matters
+        agent = A.QLearningAgent(0.5, 1.0, n_actions=4, seed=agent_seed)
+        return rl.run_episodes(agent, env, 30, seed=env_seed)
+
+    pd.testing.assert_frame_equal(run(1, 2), run(1, 2))
+    assert not run(1, 2).equals(run(3, 2))
+    assert not run(1, 2).equals(run(1, 4))
+
+
+def test_seed_resets_the_environment_on_the_first_episode_only():
+    env = gym.make("rlnotes/GridWorld4x3-v0")
+    frame = rl.run_episodes(Scripted(0), env, 8, seed=5)  # always "up", slipping
+    assert frame[["steps", "return"]].drop_duplicates().shape[0] > 1
+    manual = [
+        len(list(rollout(env, lambda s: 0, seed=5 if i == 0 else None)))
+        for i in range(8)
+    ]
+    assert manual == frame["steps"].tolist()
+    pd.testing.assert_frame_equal(rl.run_episodes(Scripted(0), env, 8, seed=5), frame)
+
+
+def test_rollout_is_lazy():
+    env = gym.make("rlnotes/RandomWalk-v0")
+    actions = []
+    steps = rollout(env, lambda s: actions.append(s) or RIGHT, seed=0)
+    first = next(steps)
+    assert first == Transition(3, RIGHT, 0.0, 4, False, False) and actions == [3]
+    assert [t.s for t in steps] == [4, 5] and actions == [3, 4, 5]
+
+
+def test_progress_counter(capsys):
+    env = gym.make("rlnotes/RandomWalk-v0")
+    rl.run_episodes(Scripted(RIGHT), env, 3, progress=True)
+    err = capsys.readouterr().err
+    assert "episode 3/3" in err
+    rl.run_episodes(Scripted(RIGHT), env, 3)
+    assert capsys.readouterr().err == ""
+
+
+def test_zero_episodes_give_an_empty_frame():
+    env = gym.make("rlnotes/RandomWalk-v0")
+    frame = rl.run_episodes(Scripted(RIGHT), env, 0)
+    assert len(frame) == 0 and list(frame.columns)[:2] == ["episode", "steps"]
+
+
+def test_bad_arguments():
+    env = gym.make("rlnotes/RandomWalk-v0")
+    with pytest.raises(ValueError, match="episodes must be >= 0"):
+        rl.run_episodes(Scripted(RIGHT), env, -1)
+    with pytest.raises(TypeError, match="episodes must be an integer"):
+        rl.run_episodes(Scripted(RIGHT), env, 2.0)
+    with pytest.raises(ValueError, match="max_steps must be >= 1"):
+        rl.run_episodes(Scripted(RIGHT), env, 1, max_steps=0)
+    with pytest.raises(TypeError, match=r"agent must have predict\(s\) and learn"):
+        rl.run_episodes(object(), env, 1)

@@ -1,0 +1,183 @@
+"""MC and TD(0) prediction: exact updates, the random walk (S&B Example 6.2), and the
+exact values of dynamic programming."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import rlnotes as rl
+from rlnotes.mc import mc_prediction
+from rlnotes.td import td0_prediction
+
+TRUE = np.arange(1, 6) / 6  # A..E
+UNIFORM = np.full((7, 2), 0.5)
+
+
+@pytest.fixture
+def walk():
+    return gym.make("rlnotes/RandomWalk-v0")
+
+
+def scripted(actions):
+    """A policy playing ``actions`` in order, whatever the state."""
+    it = iter(actions)
+    return lambda s, rng: next(it)
+
+
+def rms(H):
+    return np.sqrt(((H[:, 1:6] - TRUE) ** 2).mean(axis=1))
+
+
+# -- exact updates on scripted episodes ---------------------------------------------
+def test_mc_first_visit_and_every_visit_returns(walk):
+    # C -> D -> C -> D -> E -> right end: returns 0.9^4 .. 1 with gamma 0.9
+    path = [1, 0, 1, 1, 1]
+    first = mc_prediction(walk, scripted(path), 1, 0.9, first_visit=True)
+    every = mc_prediction(walk, scripted(path), 1, 0.9, first_visit=False)
+    np.testing.assert_allclose(first, [0, 0, 0, 0.9**4, 0.9**3, 1.0, 0])
+    np.testing.assert_allclose(
+        every, [0, 0, 0, (0.9**4 + 0.9**2) / 2, (0.9**3 + 0.9) / 2, 1.0, 0]
+    )
+
+
+def test_mc_sample_means_and_constant_alpha(walk):
+    # episode 1 ends right (return 1 from C), episode 2 ends left (return 0)
+    path = [1, 1, 1, 0, 0, 0]
+    means = mc_prediction(walk, scripted(path), 2, 1.0, V0=0.5)
+    assert means[3] == 0.5 and means[4] == 1.0 and means[2] == 0.0
+    constant = mc_prediction(walk, scripted(path), 2, 1.0, alpha=0.1, V0=0.5)
+    assert constant[3] == pytest.approx(0.5 + 0.1 * 0.5 - 0.1 * (0.55))
+
+
+def test_td0_one_episode_by_hand(walk):
+    V = td0_prediction(walk, scripted([1, 1, 1]), 1, 0.5, 1.0, V0=0.5)
+    # C: 0.5 + 0.5 (0 + 0.5 - 0.5); D likewise; E: 0.5 + 0.5 (1 + 0 - 0.5)
+    np.testing.assert_allclose(V, [0.5, 0.5, 0.5, 0.5, 0.5, 0.75, 0.0])
+
+
+def test_history_rows_are_the_estimates_after_each_episode(walk):
+    for method, args in ((mc_prediction, (1.0,)), (td0_prediction, (0.1, 1.0))):
+        H = method(walk, UNIFORM, 20, *args, seed=3, history=True)
+        V = method(walk, UNIFORM, 20, *args, seed=3)
+        assert H.shape == (20, 7)
+        np.testing.assert_array_equal(H[-1], V)
+        assert not np.array_equal(H[0], H[-1])
+
+
+def test_callable_and_array_policies_reproducible(walk):
+    pi = lambda s, rng: int(rng.integers(2))  # noqa: E731
+    a = td0_prediction(walk, pi, 50, 0.1, 1.0, seed=1)
+    np.testing.assert_array_equal(a, td0_prediction(walk, pi, 50, 0.1, 1.0, seed=1))
+    assert not np.array_equal(a, td0_prediction(walk, pi, 50, 0.1, 1.0, seed=2))
+    always_right = np.tile([0.0, 1.0], (7, 1))
+    V = mc_prediction(walk, always_right, 5, 0.5, seed=0)
+    np.testing.assert_allclose(V[3:6], [0.25, 0.5, 1.0])
+
+
+def test_truncated_episodes_mc_skips_td_bootstraps(walk):
+    V = mc_prediction(walk, UNIFORM, 10, 1.0, V0=0.5, max_steps=1, seed=0)
+    np.testing.assert_array_equal(V, np.full(7, 0.5))  # no complete episode
+    V = td0_prediction(walk, scripted([1] * 10), 10, 0.5, 1.0, V0=0.5, max_steps=1)
+    assert V[3] == 0.5  # bootstrapped from D: 0.5 + 0.5 (0 + 0.5 - 0.5)
+    V = td0_prediction(walk, scripted([1] * 10), 10, 0.5, 0.5, V0=0.5, max_steps=1)
+    # V(C) <- V(C) + 0.5 (0.5 * 0.5 - V(C)) = V(C) / 2 + 0.125, ten times from 0.5
+    assert V[3] == pytest.approx(0.25 + 0.25 * 0.5**10)
+
+
+# -- Sutton & Barto Example 6.2: the random walk --------------------------------------
+def test_td_and_mc_converge_to_the_true_values(walk):
+    td = td0_prediction(walk, UNIFORM, 1000, 0.01, 1.0, seed=0, V0=0.5)
+    mc = mc_prediction(walk, UNIFORM, 1000, 1.0, seed=0)
+    assert np.abs(td[1:6] - TRUE).max() < 0.05
+    assert np.abs(mc[1:6] - TRUE).max() < 0.05
+    assert td[0] == td[6] == mc[0] == mc[6] == 0.0  # terminal ends
+
+
+@pytest.fixture(scope="module")
+def example_6_2():
+    """RMS error over A..E after each episode, averaged over 100 runs (Figure 6.2).
+
+    Run ``k`` uses seed ``k`` for every method, so all see the same episodes.
+    """
+    walk = gym.make("rlnotes/RandomWalk-v0")
+    curves = {}
+    for alpha in (0.05, 0.1, 0.15):
+        curves["TD", alpha] = np.mean(
+            [
+                rms(
+                    td0_prediction(walk, UNIFORM, 100, alpha, 1.0, k, 0.5, history=True)
+                )
+                for k in range(100)
+            ],
+            axis=0,
+        )
+    for alpha in (0.01, 0.02, 0.03, 0.04):
+        curves["MC", alpha] = np.mean(
+            [
+                rms(
+                    mc_prediction(
+                        walk,
+                        UNIFORM,
+                        100,
+                        1.0,
+                        False,
+                        k,
+                        alpha=alpha,
+                        V0=0.5,
+                        history=True,
+                    )
+                )
+                for k in range(100)
+            ],
+            axis=0,
+        )
+    return curves
+
+
+def test_td_beats_mc_on_the_random_walk(example_6_2):
+    td = {a: c for (m, a), c in example_6_2.items() if m == "TD"}
+    mc = {a: c for (m, a), c in example_6_2.items() if m == "MC"}
+    # every TD step size beats every MC step size, averaged over the 100 episodes ...
+    assert max(c.mean() for c in td.values()) < min(c.mean() for c in mc.values())
+    # ... and after the 100th episode
+    assert max(c[-1] for c in td.values()) < min(c[-1] for c in mc.values())
+    # the figure's end points: TD alpha 0.05 lowest, about 0.04; MC about 0.1
+    assert td[0.05][-1] == pytest.approx(0.036, abs=0.01)
+    assert all(0.07 < c[-1] < 0.12 for c in mc.values())
+
+
+def test_errors_start_at_v0s_rms(example_6_2):
+    v0_rms = np.sqrt(np.mean((0.5 - TRUE) ** 2))  # 0.2357
+    for curve in example_6_2.values():
+        assert curve[0] < v0_rms and curve[-1] < curve[0]
+
+
+# -- against dynamic programming ------------------------------------------------------
+def test_mc_matches_policy_evaluation_on_the_4x3_world():
+    env = gym.make("rlnotes/GridWorld4x3-v0", observation="index")
+    mdp = env.unwrapped.mdp
+    pi = rl.uniform_policy(mdp)
+    V = mc_prediction(env, pi, 2000, 1.0, seed=0)
+    np.testing.assert_allclose(V, rl.dp.policy_evaluation(mdp, pi), atol=0.1)
+
+
+# -- bad input -------------------------------------------------------------------------
+def test_bad_arguments(walk):
+    with pytest.raises(ValueError, match=r"alpha must be in \(0, 1\]"):
+        td0_prediction(walk, UNIFORM, 1, 0.0, 1.0)
+    with pytest.raises(TypeError, match="alpha must be a real number"):
+        td0_prediction(walk, UNIFORM, 1, None, 1.0)
+    with pytest.raises(ValueError, match=r"alpha must be in \(0, 1\]"):
+        mc_prediction(walk, UNIFORM, 1, 1.0, alpha=2.0)
+    with pytest.raises(ValueError, match=r"gamma must be in \[0, 1\]"):
+        mc_prediction(walk, UNIFORM, 1, 1.5)
+    with pytest.raises(ValueError, match="episodes must be >= 1"):
+        td0_prediction(walk, UNIFORM, 0, 0.1, 1.0)
+    with pytest.raises(ValueError, match=r"policy must have shape \(7, 2\)"):
+        mc_prediction(walk, np.full((7, 3), 1 / 3), 1, 1.0)
+    with pytest.raises(ValueError, match="policy row state 2 sums to 0.9"):
+        mc_prediction(walk, np.vstack([UNIFORM[:2], [0.5, 0.4], UNIFORM[3:]]), 1, 1.0)
+    with pytest.raises(ValueError, match=r"V0 must have shape \(7,\)"):
+        td0_prediction(walk, UNIFORM, 1, 0.1, 1.0, V0=np.zeros(5))
+    with pytest.raises(TypeError, match="Discrete observation and action spaces"):
+        mc_prediction(gym.make("rlnotes/Maze-5x5-v0"), np.full((17, 4), 0.25), 1, 1.0)
