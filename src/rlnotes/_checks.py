@@ -82,14 +82,20 @@ def distribution(name: str, value, n: int) -> np.ndarray:
     return mu
 
 
+def unit_interval(name: str, value, open_low: bool = False) -> float:
+    """``value`` as a float in [0, 1], or in (0, 1] with ``open_low``."""
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    value = float(value)
+    if not ((value > 0 if open_low else value >= 0) and value <= 1):
+        interval = "(0, 1]" if open_low else "[0, 1]"
+        raise ValueError(f"{name} must be in {interval}, got {value}")
+    return value
+
+
 def gamma_value(gamma) -> float:
     """The discount factor as a float in [0, 1]."""
-    if isinstance(gamma, bool) or not isinstance(gamma, Real):
-        raise TypeError(f"gamma must be a real number, got {type(gamma).__name__}")
-    gamma = float(gamma)
-    if not 0.0 <= gamma <= 1.0:
-        raise ValueError(f"gamma must be in [0, 1], got {gamma}")
-    return gamma
+    return unit_interval("gamma", gamma)
 
 
 def labels_tuple(name: str, labels, n: int) -> tuple:
@@ -128,7 +134,7 @@ def positive_int(name: str, value, allow_zero: bool = True) -> int:
 def positive_real(name: str, value) -> float:
     """``value`` as a float > 0."""
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
     if not value > 0:
         raise ValueError(f"{name} must be > 0, got {value}")
     return float(value)

@@ -104,16 +104,6 @@ class QTable(dict):
         )
 
 
-def _rate(name: str, value, low_open: bool) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    low_ok = value > 0 if low_open else value >= 0
-    if not (low_ok and value <= 1):
-        interval = "(0, 1]" if low_open else "[0, 1]"
-        raise ValueError(f"{name} must be in {interval}, got {value}")
-    return float(value)
-
-
 class TabularAgent:
     """Base class: ``Q``, the generator, epsilon-greedy ``predict`` and validation.
 
@@ -145,8 +135,12 @@ class TabularAgent:
         seed: int | None = None,
         initial_value: float = 0.0,
     ):
-        self.lr = None if lr is None and self._lr_optional else _rate("lr", lr, True)
-        self.discount = _rate("discount", discount, False)
+        self.lr = (
+            None
+            if lr is None and self._lr_optional
+            else _checks.unit_interval("lr", lr, open_low=True)
+        )
+        self.discount = _checks.unit_interval("discount", discount)
         self.n_actions = _checks.positive_int("n_actions", n_actions, allow_zero=False)
         self.epsilon = epsilon
         self.rng = np.random.default_rng(seed)
@@ -296,7 +290,7 @@ class SarsaLambdaAgent(TabularAgent):
 
     def __init__(self, lr, discount, *, lam: float = 0.9, trace="accumulating", **kw):
         super().__init__(lr, discount, **kw)
-        self.lam = _rate("lam", lam, False)
+        self.lam = _checks.unit_interval("lam", lam)
         if trace not in ("accumulating", "replacing"):
             raise ValueError(
                 f"trace must be 'accumulating' or 'replacing', got {trace!r}"

@@ -12,7 +12,6 @@ from collections.abc import Callable
 import numpy as np
 
 from . import _checks
-from .agents import _rate
 from .loop import rollout
 from .returns import returns
 
@@ -55,7 +54,9 @@ def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
 def _check(episodes, gamma, alpha) -> tuple[int, float, float | None]:
     episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
     gamma = _checks.gamma_value(gamma)
-    alpha = None if alpha is None else _rate("alpha", alpha, True)
+    alpha = (
+        None if alpha is None else _checks.unit_interval("alpha", alpha, open_low=True)
+    )
     return episodes, gamma, alpha
 
 
