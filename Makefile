@@ -23,18 +23,22 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 JB_FLAGS ?=
 STRICT_FLAGS := --warningiserror --nitpick --keep-going --all
 
-# Slide decks, one per notebook. Change this one variable to use a custom
-# template (e.g. add `--template rlnotes`).
-SLIDES_CMD = $(BIN)/jupyter nbconvert --to slides --output-dir $(BUILD)/slides \
-	$(NOTEBOOKS)
+# Slide decks, one per notebook chapter in _toc.yml, rendered with the
+# templates/rlnotes_reveal nbconvert template into $(BUILD)/html/slides/ (next
+# to the book, so the links between them are relative), with reveal.js and
+# MathJax copied from node_modules: no network needed to view them.
+SLIDES_CMD = $(BIN)/python scripts/slides.py build
+
+# Web assets (reveal.js, MathJax) pinned in package-lock.json.
+NODE_STAMP := node_modules/.package-lock.json
 
 EXECUTE_CMD = $(BIN)/jupyter nbconvert --to notebook --execute --inplace \
 	--ExecutePreprocessor.kernel_name=python3 \
 	--ExecutePreprocessor.timeout=600 \
 	--ExecutePreprocessor.record_timing=False
 
-.PHONY: venv env book html slides test lint unit nbval book-strict execute \
-	clean distclean lock
+.PHONY: venv env web-assets book html slides slides-pdf test lint unit nbval \
+	book-strict browser execute clean distclean lock
 
 ## Environment ---------------------------------------------------------------
 
@@ -51,6 +55,12 @@ $(STAMP): requirements.lock pyproject.toml
 		--display-name "Python 3 (ipykernel)" >/dev/null
 	touch $@
 
+web-assets: $(NODE_STAMP)
+
+$(NODE_STAMP): package.json package-lock.json
+	npm ci --ignore-scripts --no-audit --no-fund
+	touch $@
+
 # Re-resolve the lock (only when dependencies in pyproject.toml change), in a
 # throwaway venv so pip-tools never lands in .venv.
 LOCKENV := $(BUILD)/lockenv
@@ -63,19 +73,24 @@ lock:
 
 ## Build ---------------------------------------------------------------------
 
-book: html slides
+book: html slides slides-pdf
 
-html: $(STAMP)
+html: $(STAMP) $(NODE_STAMP)
 	$(BIN)/jupyter-book build . $(JB_FLAGS)
 	@echo "book: $(BUILD)/html/index.html"
 
-slides: $(STAMP)
+slides: $(STAMP) $(NODE_STAMP)
 	$(SLIDES_CMD)
-	@echo "slides: $(BUILD)/slides/"
+	@echo "slides: $(BUILD)/html/slides/"
+
+# PDF handouts: headless Chromium prints each deck's ?print-pdf view. Without
+# /usr/bin/chromium this says so and skips (fails if RLNOTES_REQUIRE_BROWSER=1).
+slides-pdf: slides
+	$(BIN)/python scripts/slides.py pdf
 
 ## Tests ---------------------------------------------------------------------
 
-test: lint unit nbval book-strict slides
+test: lint unit nbval book-strict slides slides-pdf browser
 
 lint: $(STAMP)
 	$(BIN)/ruff check $(LINT_PATHS)
@@ -84,14 +99,21 @@ lint: $(STAMP)
 
 # pytest exits 5 when it collects no tests; that is not a failure here.
 unit: $(STAMP)
-	$(BIN)/pytest tests || { rc=$$?; [ $$rc -eq 5 ] && echo "unit: no tests collected"; \
+	$(BIN)/pytest tests --ignore=tests/browser || { rc=$$?; [ $$rc -eq 5 ] && echo "unit: no tests collected"; \
 		[ $$rc -eq 5 ]; }
 
 nbval: $(STAMP)
 	$(BIN)/pytest --nbval --nbval-current-env -p no:cacheprovider book/
 
-book-strict: $(STAMP)
+book-strict: $(STAMP) $(NODE_STAMP)
 	$(BIN)/jupyter-book build . $(STRICT_FLAGS)
+
+# Every page and deck in headless Chromium with the network cut off (needs
+# the built book). Skipped with a message when /usr/bin/chromium is missing,
+# unless RLNOTES_REQUIRE_BROWSER=1 (as in .ci/run). Screenshots go to
+# $(BUILD)/screenshots/.
+browser: $(STAMP)
+	$(BIN)/pytest tests/browser
 
 ## Maintenance ---------------------------------------------------------------
 
@@ -104,4 +126,4 @@ clean:
 	rm -rf $(BUILD)
 
 distclean: clean
-	rm -rf $(VENV) .pytest_cache .ruff_cache src/*.egg-info
+	rm -rf $(VENV) node_modules .pytest_cache .ruff_cache src/*.egg-info

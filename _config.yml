@@ -21,6 +21,7 @@ exclude_patterns:
   - src/**
   - .ci/**
   - scripts/**
+  - templates/**
 
 # Notebooks are stored with their outputs (refresh them with `make execute`);
 # the book build never executes code.
@@ -52,7 +53,13 @@ sphinx:
   extra_extensions:
     - sphinx_proof
     - sphinx_exercise
+  # Offline book: local MathJax, no remote assets, chapter -> deck links.
+  local_extensions:
+    sphinx_offline: scripts
   config:
+    # MathJax 3 from _static (pinned in package-lock.json, copied by
+    # scripts/web_assets.py), not from a CDN.
+    mathjax_path: mathjax/tex-mml-chtml.js
     bibtex_reference_style: author_year
     # One place for the book's LaTeX macros (used by notebooks and pages).
     mathjax3_config:

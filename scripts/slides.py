@@ -1,0 +1,257 @@
+"""Build the slide decks and their PDF handouts, one per chapter notebook.
+
+``python scripts/slides.py build`` renders every notebook listed in
+``_toc.yml`` with the ``templates/rlnotes_reveal`` nbconvert template into
+``_build/html/slides/NAME.slides.html`` and copies reveal.js and MathJax next
+to it, so the decks work from ``file://`` and on GitHub Pages.
+
+``python scripts/slides.py pdf`` prints each deck (reveal's ``?print-pdf``
+view, headless Chromium) to ``_build/html/slides/NAME.pdf``. Without Chromium
+it says so and skips, unless ``RLNOTES_REQUIRE_BROWSER=1``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import os
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import myst_slides  # noqa: E402
+import web_assets  # noqa: E402
+
+import browser  # noqa: E402
+
+ROOT = web_assets.ROOT
+TEMPLATES = ROOT / "templates"
+TEMPLATE = "rlnotes_reveal"
+HTML_DIR = ROOT / "_build" / "html"
+SLIDES_SUBDIR = "slides"
+SLIDE_WIDTH, SLIDE_HEIGHT = 1280, 720
+
+
+@dataclass(frozen=True)
+class Deck:
+    """A chapter notebook and where its page and deck live in the book."""
+
+    notebook: Path
+    docname: str  # e.g. "book/01_markov_processes", as in _toc.yml
+
+    @property
+    def name(self) -> str:
+        return Path(self.docname).name
+
+    @property
+    def page(self) -> str:
+        """The chapter page, relative to the HTML root."""
+        return f"{self.docname}.html"
+
+    @property
+    def deck(self) -> str:
+        """The deck, relative to the HTML root."""
+        return f"{SLIDES_SUBDIR}/{self.name}.slides.html"
+
+    @property
+    def pdf(self) -> str:
+        """The PDF handout, relative to the HTML root."""
+        return f"{SLIDES_SUBDIR}/{self.name}.pdf"
+
+
+def toc_docnames(toc_path: Path = ROOT / "_toc.yml") -> list[str]:
+    """Every ``file:`` entry of a jb-book ``_toc.yml``, root first, in order."""
+    toc = yaml.safe_load(Path(toc_path).read_text(encoding="utf-8"))
+    names: list[str] = []
+
+    def walk(node) -> None:
+        if isinstance(node, dict):
+            for key in ("root", "file"):
+                if isinstance(node.get(key), str):
+                    names.append(node[key])
+            for key in ("parts", "chapters", "sections"):
+                for child in node.get(key) or []:
+                    walk(child)
+        elif isinstance(node, list):
+            for child in node:
+                walk(child)
+
+    walk(toc)
+    return [
+        str(Path(name).with_suffix("")) if name.endswith(".ipynb") else name
+        for name in names
+    ]
+
+
+def decks(root: Path = ROOT) -> list[Deck]:
+    """The chapters in ``_toc.yml`` that are notebooks, in book order."""
+    found = [
+        Deck(root / f"{name}.ipynb", name)
+        for name in toc_docnames(root / "_toc.yml")
+        if (root / f"{name}.ipynb").is_file()
+    ]
+    names = [deck.name for deck in found]
+    clashes = sorted({name for name in names if names.count(name) > 1})
+    if clashes:
+        raise ValueError(f"two chapters would share a deck file name: {clashes}")
+    return found
+
+
+def mathjax_config(root: Path = ROOT) -> dict:
+    """The book's ``mathjax3_config`` (same macros), plus ``$`` delimiters.
+
+    The book's Markdown parser turns ``$..$`` into ``\\(..\\)`` before MathJax
+    sees it; nbconvert leaves the dollars in, so the decks must accept them.
+    """
+    config = yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
+    sphinx = (config.get("sphinx") or {}).get("config") or {}
+    mj = copy.deepcopy(sphinx.get("mathjax3_config") or {})
+    tex = mj.setdefault("tex", {})
+    tex.setdefault("inlineMath", [["$", "$"], ["\\(", "\\)"]])
+    tex.setdefault("displayMath", [["$$", "$$"], ["\\[", "\\]"]])
+    tex.setdefault("processEscapes", True)
+    tex.setdefault("processEnvironments", True)
+    return mj
+
+
+def references(found: list[Deck], root: Path = ROOT) -> myst_slides.References:
+    """Citations (from the book's BibTeX files) and directive labels of all decks."""
+    import nbformat
+
+    config = yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
+    refs = myst_slides.References()
+    for bib in config.get("bibtex_bibfiles") or []:
+        refs.citations.update(myst_slides.read_bibtex(root / bib))
+    for deck in found:
+        nb = nbformat.read(deck.notebook, as_version=4)
+        for cell in nb.cells:
+            if cell.cell_type == "markdown":
+                refs.labels.update(myst_slides.directive_labels(cell.source))
+    return refs
+
+
+def exporter(refs: myst_slides.References):
+    """nbconvert's SlidesExporter on the rlnotes template, offline assets."""
+    from nbconvert.exporters import SlidesExporter
+    from traitlets.config import Config
+
+    c = Config()
+    c.TemplateExporter.extra_template_basedirs = [str(TEMPLATES)]
+    c.SlidesExporter.template_name = TEMPLATE
+    c.SlidesExporter.reveal_url_prefix = "assets/reveal.js"
+    c.SlidesExporter.reveal_theme = web_assets.REVEAL_THEME
+    c.SlidesExporter.reveal_transition = "slide"
+    c.SlidesExporter.reveal_number = "c/t"
+    c.SlidesExporter.reveal_width = str(SLIDE_WIDTH)
+    c.SlidesExporter.reveal_height = str(SLIDE_HEIGHT)
+    c.HTMLExporter.embed_images = True
+    # Jupyter Book's cell tags mean the same on a slide; what the book folds
+    # away behind a toggle is left off the slide.
+    c.TagRemovePreprocessor.enabled = True
+    c.TagRemovePreprocessor.remove_cell_tags = ["remove-cell", "hide-cell"]
+    c.TagRemovePreprocessor.remove_input_tags = ["remove-input", "hide-input"]
+    c.TagRemovePreprocessor.remove_all_outputs_tags = ["remove-output", "hide-output"]
+    c.TemplateExporter.exclude_input_prompt = True
+    c.TemplateExporter.exclude_output_prompt = True
+    slides = SlidesExporter(config=c)
+    slides.register_preprocessor(myst_slides.MystToMarkdown(refs), enabled=True)
+    return slides
+
+
+def build(html_dir: Path = HTML_DIR) -> list[Path]:
+    """Render every deck into ``html_dir/slides`` with its assets."""
+    html_dir = Path(html_dir)
+    out_dir = html_dir / SLIDES_SUBDIR
+    web_assets.vendor_reveal(out_dir / "assets")
+    component = web_assets.vendor_mathjax(html_dir / "_static")
+    mj = mathjax_config()
+    found = decks()
+    slides = exporter(references(found))
+    written = []
+    for deck in found:
+        target = html_dir / deck.deck
+        resources = {
+            "rlnotes": {
+                "reveal_url": "assets/reveal.js",
+                "mathjax_url": os.path.relpath(component, out_dir).replace(os.sep, "/"),
+                "mathjax_config": mj,
+                "chapter_url": os.path.relpath(html_dir / deck.page, out_dir).replace(
+                    os.sep, "/"
+                ),
+                "pdf_url": Path(deck.pdf).name,
+            },
+            "metadata": {"path": str(deck.notebook.parent)},
+        }
+        body, _ = slides.from_filename(str(deck.notebook), resources=resources)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_text(body, encoding="utf-8")
+        written.append(target)
+        shown = target.relative_to(ROOT) if target.is_relative_to(ROOT) else target
+        print(f"slides: {shown}")
+    return written
+
+
+def print_pdfs(html_dir: Path = HTML_DIR) -> list[Path]:
+    """Print every built deck to PDF with headless Chromium."""
+    from playwright.sync_api import sync_playwright
+
+    out_dir = Path(html_dir) / SLIDES_SUBDIR
+    sources = sorted(out_dir.glob("*.slides.html"))
+    if not sources:
+        raise FileNotFoundError(f"no decks in {out_dir}: run `make slides` first")
+    written = []
+    with sync_playwright() as p:
+        chromium = browser.launch(p)
+        try:
+            for source in sources:
+                context = chromium.new_context(
+                    viewport={"width": SLIDE_WIDTH, "height": SLIDE_HEIGHT}
+                )
+                log = browser.block_network(context)
+                page = context.new_page()
+                page.goto(source.resolve().as_uri() + "?print-pdf")
+                page.wait_for_function("window.Reveal && Reveal.isReady()")
+                page.evaluate("document.fonts.ready.then(() => true)")
+                target = source.with_name(source.name.replace(".slides.html", ".pdf"))
+                page.pdf(
+                    path=str(target), prefer_css_page_size=True, print_background=True
+                )
+                context.close()
+                if log.blocked:
+                    raise RuntimeError(f"{source.name} tried to load {log.blocked}")
+                size = target.stat().st_size
+                print(f"slides-pdf: {target.name} ({size / 1024:.0f} KiB)")
+                written.append(target)
+        finally:
+            chromium.close()
+    return written
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("command", choices=["build", "pdf"])
+    parser.add_argument("--html-dir", type=Path, default=HTML_DIR)
+    args = parser.parse_args(argv)
+    if args.command == "build":
+        build(args.html_dir)
+        return 0
+    missing = browser.missing_browser()
+    if missing:
+        if browser.browser_required():
+            print(f"slides-pdf: cannot print the decks: {missing}", file=sys.stderr)
+            return 1
+        print(f"slides-pdf: SKIPPED, {missing}; the decks have no PDF handouts")
+        return 0
+    start = time.perf_counter()
+    print_pdfs(args.html_dir)
+    print(f"slides-pdf: done in {time.perf_counter() - start:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,139 @@
+"""Fixtures for checking the built book and decks in headless Chromium.
+
+The pages come from ``_build/html`` (run ``make book`` first), served by a
+loopback HTTP server and also opened from ``file://``. Every request that
+would leave the machine is aborted and recorded; console errors are recorded.
+Without /usr/bin/chromium the tests are skipped with a message, unless
+``RLNOTES_REQUIRE_BROWSER=1`` (set by .ci/run), which makes that a failure.
+"""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import posixpath
+import re
+import sys
+import threading
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts"))
+
+import slides  # noqa: E402
+
+import browser  # noqa: E402
+
+HTML = ROOT / "_build" / "html"
+SCREENSHOTS = ROOT / "_build" / "screenshots"
+VIEWPORT = {"width": 1280, "height": 720}
+SCHEMES = ("http", "file")
+
+
+@dataclass
+class Visit:
+    """A page opened with the network cut off, and what went wrong on it."""
+
+    page: object
+    blocked: list[str]
+    errors: list[str] = field(default_factory=list)
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, format, *args):  # noqa: A002
+        pass
+
+
+@pytest.fixture(scope="session")
+def chromium():
+    missing = browser.missing_browser()
+    if missing:
+        if browser.browser_required():
+            pytest.fail(
+                f"{browser.REQUIRE_ENV}=1 but the browser tests cannot run: {missing}",
+                pytrace=False,
+            )
+        pytest.skip(
+            f"browser tests skipped: {missing}. "
+            f"Set {browser.REQUIRE_ENV}=1 to make this a failure."
+        )
+    if not (HTML / "index.html").is_file():
+        pytest.fail(f"{HTML / 'index.html'} is missing: run `make book` first", False)
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        chrome = browser.launch(p)
+        yield chrome
+        chrome.close()
+
+
+@pytest.fixture(scope="session")
+def server():
+    """Serve _build/html on a loopback port; yields the base URL."""
+    handler = functools.partial(_QuietHandler, directory=str(HTML))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}/"
+    httpd.shutdown()
+    httpd.server_close()
+
+
+@pytest.fixture
+def open_page(chromium, server):
+    """Open ``relpath`` of the book over ``scheme`` ("http" or "file")."""
+    contexts = []
+
+    def _open(relpath: str, scheme: str = "http", query: str = "") -> Visit:
+        context = chromium.new_context(viewport=VIEWPORT)
+        contexts.append(context)
+        log = browser.block_network(context)
+        visit = Visit(page=None, blocked=log.blocked)
+
+        def on_console(msg):
+            if msg.type == "error":
+                visit.errors.append(f"console: {msg.text}")
+
+        context.on("console", on_console)
+        context.on("weberror", lambda e: visit.errors.append(f"page: {e.error}"))
+        page = context.new_page()
+        base = server if scheme == "http" else HTML.resolve().as_uri() + "/"
+        # Tests that need every resource wait for "load" themselves.
+        page.goto(base + relpath + query, wait_until="domcontentloaded")
+        redirect = _redirect_target(relpath)
+        if redirect:
+            page.wait_for_url(f"**/{redirect}")
+            page.wait_for_load_state("load")
+        visit.page = page
+        return visit
+
+    yield _open
+    for context in contexts:
+        context.close()
+
+
+def _redirect_target(relpath: str) -> str | None:
+    """Where a meta-refresh page (the root index.html) sends the reader."""
+    source = HTML / relpath
+    if not source.is_file():
+        return None
+    match = re.search(
+        r'http-equiv="refresh"\s+content="\d+;\s*url=([^"]+)"', source.read_text(), re.I
+    )
+    if not match:
+        return None
+    return posixpath.normpath(
+        posixpath.join(posixpath.dirname(relpath), match.group(1))
+    )
+
+
+def toc_pages() -> list[str]:
+    """Pages of the book, relative to _build/html, in _toc.yml order."""
+    return [f"{name}.html" for name in slides.toc_docnames(ROOT / "_toc.yml")]
+
+
+def toc_decks() -> list[slides.Deck]:
+    return slides.decks(ROOT)
