@@ -3,6 +3,7 @@
 format: jb-book
 root: book/index
 chapters:
+  - file: book/00_introduction
   - file: book/01_markov_processes
   - file: book/02_markov_reward_processes
   - file: book/references
