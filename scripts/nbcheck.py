@@ -6,9 +6,13 @@ Checked for every notebook:
   is used by ``make execute`` and nbval);
 * no cell stores execution timing metadata (``metadata.execution``);
 * every cell has an ``id`` (nbformat >= 4.5 would otherwise invent random ones);
-* code cells were run top to bottom in one session (execution counts 1, 2, ...).
+* code cells were run top to bottom in one session (execution counts 1, 2, ...);
+* printed output is one stream output per stream and cell: ipykernel flushes
+  stdout every 0.2 s, so under load one ``print`` can arrive split in two, which
+  would make re-execution differ.
 
-``--fix`` rewrites the kernelspec and drops timing metadata; it is run by
+``--fix`` rewrites the kernelspec, drops timing metadata and merges split
+streams; it is run by
 ``make execute`` right after the notebooks are re-executed.
 """
 
@@ -44,13 +48,39 @@ def problems(nb: nbformat.NotebookNode) -> list[str]:
                     f"expected {expected} (run `make execute`)"
                 )
             expected += 1
+            if _split_streams(cell.get("outputs", [])):
+                found.append(f"cell {i} has split stream outputs (run `make execute`)")
     return found
+
+
+def _split_streams(outputs) -> bool:
+    return any(
+        a.output_type == b.output_type == "stream" and a.name == b.name
+        for a, b in zip(outputs, outputs[1:], strict=False)
+    )
+
+
+def _merge_streams(outputs) -> list:
+    merged = []
+    for out in outputs:
+        last = merged[-1] if merged else None
+        if (
+            last is not None
+            and out.output_type == last.output_type == "stream"
+            and out.name == last.name
+        ):
+            last.text += out.text
+        else:
+            merged.append(out)
+    return merged
 
 
 def fix(nb: nbformat.NotebookNode) -> None:
     nb.metadata["kernelspec"] = dict(KERNELSPEC)
     for cell in nb.cells:
         cell.get("metadata", {}).pop("execution", None)
+        if cell.cell_type == "code":
+            cell.outputs = _merge_streams(cell.outputs)
 
 
 def main(argv: list[str] | None = None) -> int:
