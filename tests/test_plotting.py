@@ -28,15 +28,20 @@ def texts(ax):
 
 
 def arrows(ax):
-    """``{(row, col): {(d_row, d_col), ...}}`` drawn by the quiver, unit steps."""
-    (quiver,) = [c for c in ax.collections if isinstance(c, matplotlib.quiver.Quiver)]
+    """``{(row, col): {(d_row, d_col), ...}}`` drawn by the quivers, unit steps."""
     out = {}
-    for (x, y), u, v in zip(quiver.get_offsets(), quiver.U, quiver.V, strict=True):
-        size = max(abs(u), abs(v))
-        out.setdefault((round(y), round(x)), set()).add(
-            (round(v / size), round(u / size))
-        )
+    for quiver in quivers(ax):
+        offsets = quiver.get_offsets()
+        for (x, y), u, v in zip(offsets, quiver.U, quiver.V, strict=True):
+            size = max(abs(u), abs(v))
+            out.setdefault((round(y), round(x)), set()).add(
+                (round(v / size), round(u / size))
+            )
     return out
+
+
+def quivers(ax):
+    return [c for c in ax.collections if isinstance(c, matplotlib.quiver.Quiver)]
 
 
 # -- learning curves -------------------------------------------------------------------
@@ -151,6 +156,11 @@ def test_policy_arrows_actions_ties_and_moves():
         (1, 0): {(-1, 0), (1, 0)},
     }
     assert ax.get_ylim() == (1.5, -0.5)  # row 0 at the top
+    # tied actions start at the cell centre, so two of them never read as a cross
+    pivots = {
+        q.pivot: {(round(y), round(x)) for x, y in q.get_offsets()} for q in quivers(ax)
+    }
+    assert pivots == {"middle": {(0, 0), (1, 1)}, "tail": {(1, 0)}}
     Q = {s: np.eye(4)[a] for s, a in [(36, 0), (24, 1), (35, 2), (25, 3)]}
     ax = plotting.policy_arrows(Q, (4, 12), moves=plotting.CLIFF_MOVES)
     assert arrows(ax) == {

@@ -266,7 +266,9 @@ def policy_arrows(
     if mdp is not None:
         terminal = dict(zip(mdp.states, mdp.terminal, strict=True))
         values = {s: v for s, v in values.items() if not terminal[s]}
-    X, Y, U, W = [], [], [], []
+    # One action: an arrow across the cell. Ties: arrows out of the centre (tail
+    # pivot), so that two opposite or perpendicular arrows don't read as a cross.
+    arrows = {"middle": ([], [], [], []), "tail": ([], [], [], [])}
     length = 0.6 if _dy == 0 else 0.4
     for (row, col), value in values.items():
         value = np.asarray(value)
@@ -275,23 +277,35 @@ def policy_arrows(
             if value.ndim == 0
             else np.flatnonzero(value == value.max()).tolist()
         )
+        pivot, size = ("middle", length) if len(actions) == 1 else ("tail", length / 2)
         for a in actions:
             if a not in moves:
                 raise ValueError(f"action {a} has no entry in moves {dict(moves)}")
             d_row, d_col = moves[a]
+            X, Y, U, W = arrows[pivot]
             X.append(col)
             Y.append(row + _dy)
-            U.append(length * d_col)
-            W.append(length * d_row)
+            U.append(size * d_col)
+            W.append(size * d_row)
     if not ax.images:
         ax.set_xlim(-0.5, shape[1] - 0.5)
         ax.set_ylim(shape[0] - 0.5, -0.5)
         ax.set_aspect("equal")
         ax.set_xticks(range(shape[1]))
         ax.set_yticks(range(shape[0]))
-    ax.quiver(
-        X, Y, U, W, angles="xy", scale_units="xy", scale=1, pivot="middle", color=color
-    )
+    for pivot, (X, Y, U, W) in arrows.items():
+        if X:
+            ax.quiver(
+                X,
+                Y,
+                U,
+                W,
+                angles="xy",
+                scale_units="xy",
+                scale=1,
+                pivot=pivot,
+                color=color,
+            )
     return ax
 
 
