@@ -23,6 +23,9 @@ def frame(returns):
     return pd.DataFrame({"episode": np.arange(len(returns)), "return": returns})
 
 
+LAKE = {0: (0, -1), 1: (1, 0), 2: (0, 1), 3: (-1, 0)}  # FrozenLake's action order
+
+
 def texts(ax):
     return [t.get_text() for t in ax.texts]
 
@@ -169,6 +172,17 @@ def test_policy_arrows_actions_ties_and_moves():
         (2, 11): {(1, 0)},
         (2, 1): {(0, -1)},
     }
+
+
+def test_policy_arrows_of_an_mdp_with_integer_states():
+    # gymnasium's FrozenLake: states 0..15 in row-major order, holes and goal terminal
+    env = gym.make("FrozenLake-v1")
+    mdp = rl.MDP.from_gymnasium(env, gamma=1.0)
+    result = rl.dp.value_iteration(mdp)
+    drawn = arrows(plotting.policy_arrows(result.policy, (4, 4), mdp=mdp, moves=LAKE))
+    ends = {divmod(s, 4) for s in np.flatnonzero(mdp.terminal)}
+    assert ends == {(1, 1), (1, 3), (2, 3), (3, 0), (3, 3)}
+    assert set(drawn) == {cell for cell in np.ndindex(4, 4)} - ends
 
 
 def test_policy_arrows_of_an_mdp_policy_over_a_heatmap():

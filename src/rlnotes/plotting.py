@@ -264,8 +264,9 @@ def policy_arrows(
     ax = _axes(ax)
     values, shape = _mapping(policy, shape, mdp, "policy")
     if mdp is not None:
-        terminal = dict(zip(mdp.states, mdp.terminal, strict=True))
-        values = {s: v for s, v in values.items() if not terminal[s]}
+        terminal = zip(mdp.states, mdp.terminal, strict=True)
+        ends = {_cell(s, shape) for s, t in terminal if t}
+        values = {cell: v for cell, v in values.items() if cell not in ends}
     # One action: an arrow across the cell. Ties: arrows out of the centre (tail
     # pivot), so that two opposite or perpendicular arrows don't read as a cross.
     arrows = {"middle": ([], [], [], []), "tail": ([], [], [], [])}
