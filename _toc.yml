@@ -7,4 +7,5 @@ chapters:
   - file: book/01_markov_processes
   - file: book/02_markov_reward_processes
   - file: book/03_markov_decision_processes
+  - file: book/05_dynamic_programming
   - file: book/references
