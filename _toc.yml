@@ -7,5 +7,6 @@ chapters:
   - file: book/01_markov_processes
   - file: book/02_markov_reward_processes
   - file: book/03_markov_decision_processes
+  - file: book/04_agents_and_environments
   - file: book/05_dynamic_programming
   - file: book/references
