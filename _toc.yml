@@ -9,5 +9,6 @@ chapters:
   - file: book/03_markov_decision_processes
   - file: book/04_agents_and_environments
   - file: book/05_dynamic_programming
+  - file: book/07_td_control
   - file: book/08_assignment
   - file: book/references
