@@ -9,6 +9,7 @@ chapters:
   - file: book/03_markov_decision_processes
   - file: book/04_agents_and_environments
   - file: book/05_dynamic_programming
+  - file: book/06_monte_carlo_and_td
   - file: book/07_td_control
   - file: book/08_assignment
   - file: book/references
