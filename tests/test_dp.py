@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import rlnotes as rl
+from catalog import MDP_EXAMPLES
 from rlnotes import dp, examples
 
 # S&B Figure 4.1, left column: v_k of the random policy after k synchronous sweeps.
@@ -90,18 +91,6 @@ def test_in_place_sweeps_converge_to_the_same_values_faster():
     assert n_in < n_sync
     V = dp.policy_evaluation(mdp, rl.uniform_policy(mdp), in_place=True)
     np.testing.assert_allclose(V.reshape(4, 4), FIGURE_4_1_LIMIT, atol=1e-8)
-
-
-MDP_EXAMPLES = [
-    examples.student_mdp,
-    examples.random_walk,
-    examples.gridworld_4x4,
-    examples.gridworld_5x5,
-    examples.russell_norvig_4x3,
-    examples.lecture_maze,
-    examples.assignment_grid,
-    examples.windy_gridworld,
-]
 
 
 @pytest.mark.parametrize("make", MDP_EXAMPLES)

@@ -8,16 +8,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import rlnotes as rl
+from catalog import GRID_EXAMPLES
 from rlnotes import dp, envs, examples
-
-GRID_EXAMPLES = [
-    examples.gridworld_4x4,
-    examples.gridworld_5x5,
-    examples.russell_norvig_4x3,
-    examples.lecture_maze,
-    examples.assignment_grid,
-    examples.windy_gridworld,
-]
 
 LECTURE_PRINT = """\
 [[2 0 0 0 0]

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import rlnotes as rl
+from catalog import ALL_EXAMPLES, GRID_EXAMPLES
 from rlnotes import dp, examples, grid
 
 
@@ -373,37 +374,12 @@ def test_windy_gridworld():
     assert V[mdp.index((3, 0))] == -15.0
 
 
-@pytest.mark.parametrize(
-    "make",
-    [
-        examples.sleep_run_icecream,
-        examples.student_chain,
-        examples.student_mrp,
-        examples.student_mdp,
-        examples.random_walk,
-        examples.gridworld_4x4,
-        examples.gridworld_5x5,
-        examples.russell_norvig_4x3,
-        examples.lecture_maze,
-        examples.assignment_grid,
-        examples.windy_gridworld,
-    ],
-)
+@pytest.mark.parametrize("make", ALL_EXAMPLES)
 def test_each_call_returns_a_fresh_model(make):
     assert make() is not make()
 
 
-@pytest.mark.parametrize(
-    "make",
-    [
-        examples.gridworld_4x4,
-        examples.gridworld_5x5,
-        examples.russell_norvig_4x3,
-        examples.lecture_maze,
-        examples.assignment_grid,
-        examples.windy_gridworld,
-    ],
-)
+@pytest.mark.parametrize("make", GRID_EXAMPLES)
 def test_grid_examples_are_row_major_grid_mdps(make):
     mdp = make()
     assert isinstance(mdp, grid.GridMDP) and isinstance(mdp, rl.MDP)
