@@ -380,3 +380,15 @@ def test_schedule_validation():
         A.ExponentialDecay(start=1.0, decay=0.0)
     with pytest.raises(TypeError, match="end must be a real number"):
         A.ExponentialDecay(start=1.0, decay=0.5, end=None)
+
+
+def test_policy_is_the_epsilon_greedy_distribution_predict_draws_from():
+    agent = rl.agents.QLearningAgent(0.5, 0.9, n_actions=4, epsilon=0.2, seed=1)
+    agent.Q[(0, 0)][:] = [0.0, 1.0, 1.0, -1.0]  # two greedy actions tie
+    pi = agent.policy((0, 0))
+    np.testing.assert_allclose(pi, [0.05, 0.45, 0.45, 0.05])
+    counts = np.bincount([agent.predict((0, 0)) for _ in range(20000)], minlength=4)
+    assert np.all(np.abs(counts / 20000 - pi) < 4 * np.sqrt(pi * (1 - pi) / 20000))
+    agent.epsilon = 0.0
+    np.testing.assert_allclose(agent.policy((0, 0)), [0.0, 0.5, 0.5, 0.0])
+    np.testing.assert_allclose(agent.policy("unseen"), [0.25] * 4)

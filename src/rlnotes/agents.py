@@ -180,6 +180,14 @@ class TabularAgent:
         best = q == q.max()
         return self.epsilon / self.n_actions + (1 - self.epsilon) * best / best.sum()
 
+    def policy(self, s) -> np.ndarray:
+        """``pi(.|s)``: the probability of each action under the current epsilon.
+
+        What ``predict(s)`` draws from (except that SARSA-style agents return the
+        action ``learn`` already chose for ``s``).
+        """
+        return self._probabilities(self.Q.peek(state_key(s)))
+
     def _next_action(self, s1) -> int:
         """Choose ``a'`` now (on-policy targets) and return it from ``predict(s1)``."""
         a1 = self._choose(s1)
