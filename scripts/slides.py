@@ -214,8 +214,15 @@ def print_pdfs(html_dir: Path = HTML_DIR) -> list[Path]:
                 )
                 log = browser.block_network(context)
                 page = context.new_page()
+                # Reveal is "ready" before its print layout is done; printing then
+                # gives portrait Letter pages with reflowed slides. Its own
+                # "pdf-ready" event marks the end of the layout.
+                page.add_init_script(
+                    "window.addEventListener('pdf-ready',"
+                    " () => { window.rlnotesPdfReady = true; }, true);"
+                )
                 page.goto(source.resolve().as_uri() + "?print-pdf")
-                page.wait_for_function("window.Reveal && Reveal.isReady()")
+                page.wait_for_function("window.rlnotesPdfReady === true")
                 page.evaluate("document.fonts.ready.then(() => true)")
                 target = source.with_name(source.name.replace(".slides.html", ".pdf"))
                 page.pdf(

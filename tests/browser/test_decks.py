@@ -126,6 +126,12 @@ def test_pdf_handout_has_a_page_per_slide(deck):
     data = pdf.read_bytes()
     assert data.startswith(b"%PDF")
     assert len(re.findall(rb"/Type\s*/Page\b", data)) == expected_slides(deck)
+    # printed in reveal's print-pdf layout: every page has the 16:9 slide's shape
+    # (not a portrait Letter page with the slides reflowed onto it)
+    boxes = re.findall(rb"/MediaBox\s*\[\s*0\s+0\s+([\d.]+)\s+([\d.]+)\s*\]", data)
+    assert boxes, "no page sizes found in the PDF"
+    ratios = {round(float(w) / float(h), 2) for w, h in boxes}
+    assert ratios == {round(1280 / 720, 2)}, f"page width/height ratios {ratios}"
 
 
 def test_screenshots_of_first_two_slides(open_page):
