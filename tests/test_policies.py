@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import rlnotes as rl
-from rlnotes.policies import greedy_from_q
+from rlnotes.policies import greedy_actions, greedy_from_q
 
 
 def corridor_mdp(gamma=0.9):
@@ -125,3 +125,16 @@ def test_check_policy_returns_a_read_only_copy():
     given[0, 0] = 0.0
     assert pi[0, 0] == 0.2
     np.testing.assert_array_equal(rl.check_policy(mdp, pi.tolist()), pi)  # lists
+
+
+def test_greedy_actions_marks_every_tie_within_rounding_and_skips_unavailable():
+    P = np.zeros((2, 3, 2))
+    P[:, :, 1] = 1.0
+    allowed = np.array([[True, True, True], [True, True, False]])
+    P[1, 2] = 0.0
+    mdp = rl.MDP(P, np.zeros((2, 3)), 0.9, ["x", "y"], ["a", "b", "c"], allowed=allowed)
+    Q = np.array([[1.0, 1.0 + 1e-12, 0.5], [0.0, -1.0, 5.0]])
+    mask = greedy_actions(mdp, Q)
+    assert mask.tolist() == [[True, True, False], [True, False, False]]
+    with pytest.raises(TypeError, match="expected an MDP"):
+        greedy_from_q("not an MDP", Q)

@@ -14,7 +14,13 @@ import numpy as np
 
 from . import _checks
 from .models import MDP, _converge, q_from_v
-from .policies import check_policy, greedy_from_q, greedy_policy, uniform_policy
+from .policies import (
+    check_policy,
+    greedy_actions,
+    greedy_from_q,
+    greedy_policy,
+    uniform_policy,
+)
 
 __all__ = [
     "DPResult",
@@ -83,9 +89,7 @@ def _proper_greedy(mdp: MDP, Q: np.ndarray) -> np.ndarray:
     pi = np.array(greedy_from_q(mdp, Q))
     if mdp.gamma < 1.0:
         return pi
-    Q = np.where(mdp.allowed, Q, -np.inf)
-    best = Q.max(axis=1, keepdims=True)
-    tied = Q >= best - 1e-9 * max(1.0, np.abs(best[np.isfinite(best)]).max())
+    tied = greedy_actions(mdp, Q)
     done = mdp.terminal.copy()
     while True:
         toward = tied & (mdp.P[:, :, done].sum(axis=2) > 0) & ~done[:, None]

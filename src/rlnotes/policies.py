@@ -50,8 +50,8 @@ def uniform_policy(mdp: MDP) -> np.ndarray:
     return _readonly(allowed / allowed.sum(axis=1, keepdims=True))
 
 
-def greedy_from_q(mdp: MDP, Q) -> np.ndarray:
-    """The deterministic policy picking ``argmax_a Q[s, a]`` (ties: lowest index).
+def greedy_actions(mdp: MDP, Q) -> np.ndarray:
+    """Boolean (S, A) mask of the maximising actions of ``Q`` in each state.
 
     Values within a rounding error (1e-9 relative) of the best count as ties, so
     actions that are exactly as good on paper tie however the floats came out.
@@ -70,8 +70,15 @@ def greedy_from_q(mdp: MDP, Q) -> np.ndarray:
     Q = np.where(mdp.allowed, Q, -np.inf)
     best = Q.max(axis=1, keepdims=True)
     tolerance = 1e-9 * max(1.0, np.abs(best).max())
-    pi = np.zeros(shape)
-    pi[np.arange(mdp.n_states), np.argmax(Q >= best - tolerance, axis=1)] = 1.0
+    return Q >= best - tolerance
+
+
+def greedy_from_q(mdp: MDP, Q) -> np.ndarray:
+    """The deterministic policy picking ``argmax_a Q[s, a]`` (ties, as in
+    :func:`greedy_actions`, go to the lowest index)."""
+    best = greedy_actions(mdp, Q)
+    pi = np.zeros(best.shape)
+    pi[np.arange(mdp.n_states), np.argmax(best, axis=1)] = 1.0
     return _readonly(pi)
 
 
