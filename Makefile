@@ -70,6 +70,9 @@ lock:
 	$(LOCKENV)/bin/pip-compile --quiet --allow-unsafe --extra dev --strip-extras \
 		--no-emit-index-url --no-emit-find-links \
 		-o requirements.lock pyproject.toml
+	$(LOCKENV)/bin/pip-compile --quiet --allow-unsafe --extra bench --strip-extras \
+		--no-emit-index-url --no-emit-find-links -c requirements.lock \
+		-o requirements-bench.lock pyproject.toml
 
 ## Build ---------------------------------------------------------------------
 
