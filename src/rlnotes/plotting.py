@@ -683,34 +683,32 @@ def _gaps(node_i: int, edges: list, nodes: list, taken: list) -> list[float]:
 class _Placer:
     """Greedy placement of label boxes away from nodes, edges and other labels."""
 
-    def __init__(self, nodes: list, edges: list):
-        self.nodes = nodes
-        self.edges = edges
+    def __init__(self, nodes: list, edges: list, gap: float):
+        self.centres = np.array([n.xy for n in nodes])
+        self.reach = np.array([n.size for n in nodes]) + gap
+        self.square = np.array([n.shape == "square" for n in nodes])
+        self.points = np.concatenate([e.samples for e in edges])
+        self.owner = np.repeat(np.arange(len(edges)), [len(e.samples) for e in edges])
         self.boxes: list[np.ndarray] = []  # (x0, y0, x1, y1)
 
     def score(self, box: np.ndarray, own: int | None, on_line: bool) -> float:
         x0, y0, x1, y1 = box
-        cost = 0.0
-        for node in self.nodes:
-            nearest = np.clip(node.xy, [x0, y0], [x1, y1])
-            reach = node.size + _GAP
-            if node.shape == "square":
-                if np.max(np.abs(nearest - node.xy)) < reach:
-                    cost += 1000
-            elif np.hypot(*(nearest - node.xy)) < reach:
-                cost += 1000
-        for other in self.boxes:
-            w = min(x1, other[2]) - max(x0, other[0])
-            h = min(y1, other[3]) - max(y0, other[1])
-            if w > 0 and h > 0:
-                cost += 1000 + 1000 * w * h
-        for i, edge in enumerate(self.edges):
-            if i == own and on_line:
-                continue
-            pts = edge.samples
-            hits = (pts[:, 0] > x0) & (pts[:, 0] < x1) & (pts[:, 1] > y0)
-            cost += 10 * np.count_nonzero(hits & (pts[:, 1] < y1))
-        return cost
+        nearest = np.clip(self.centres, [x0, y0], [x1, y1]) - self.centres
+        distance = np.where(
+            self.square, np.max(np.abs(nearest), axis=1), np.hypot(*nearest.T)
+        )
+        cost = 1000.0 * np.count_nonzero(distance < self.reach)
+        if self.boxes:
+            other = np.array(self.boxes)
+            w = np.minimum(x1, other[:, 2]) - np.maximum(x0, other[:, 0])
+            h = np.minimum(y1, other[:, 3]) - np.maximum(y0, other[:, 1])
+            hit = (w > 0) & (h > 0)
+            cost += np.sum(hit * (1000 + 1000 * w * h))
+        pts = self.points
+        hits = (pts[:, 0] > x0) & (pts[:, 0] < x1) & (pts[:, 1] > y0) & (pts[:, 1] < y1)
+        if own is not None and on_line:
+            hits &= self.owner != own
+        return float(cost + 10 * np.count_nonzero(hits))
 
     def place(self, candidates, half: np.ndarray, own: int | None) -> np.ndarray:
         """The best of ``candidates`` ``[(centre, on_line)]``, earlier ones on ties."""
@@ -942,7 +940,7 @@ def _graph(model, values, layout, labels, value_fmt, prob_fmt, scale):
 
 
 def _draw_graph(ax, nodes, edges, notes, scale):
-    placer = _Placer(nodes, edges)
+    placer = _Placer(nodes, edges, _GAP / scale)
     texts = []
     for k, e in enumerate(edges):
         w, h = _text_extent(e.text, _LABEL_PT)
@@ -1320,7 +1318,7 @@ def backup_diagram(kind, *, ax=None):
             )
     axes = None
     if ax is not None:
-        axes = [ax] if isinstance(kind, str) else list(ax)
+        axes = [ax] if isinstance(ax, mpl.axes.Axes) else list(ax)
         if len(axes) != len(kinds):
             raise ValueError(
                 f"{len(kinds)} kinds need {len(kinds)} axes, got {len(axes)}"
@@ -1680,7 +1678,7 @@ def gpi_diagram(kind: str = "both", *, ax=None):
             axes.append(fig.add_axes((left / sum(widths), 0.0, w / sum(widths), 1.0)))
             left += w
     else:
-        axes = [ax] if kind != "both" else list(ax)
+        axes = [ax] if isinstance(ax, mpl.axes.Axes) else list(ax)
         if len(axes) != len(panels):
             raise ValueError(f"kind={kind!r} needs {len(panels)} axes, got {len(axes)}")
     height = max(y1 - y0 for _, _, (y0, y1) in panels)
