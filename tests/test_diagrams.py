@@ -280,6 +280,7 @@ def test_model_graph_bad_input():
 
 # -- backup diagrams -------------------------------------------------------------------
 SHAPES = {  # open circles, solid dots, terminal squares, max arcs
+    "mrp": (4, 0, 0, 0),
     "v_pi": (7, 3, 0, 0),
     "v_star": (7, 3, 0, 1),
     "q_pi": (2, 7, 0, 0),
@@ -372,6 +373,7 @@ DIAGRAMS = {
     "student_mdp_values": lambda: plotting.model_graph(
         rl.examples.student_mdp(), values="compute"
     ),
+    "backup_mrp": lambda: plotting.backup_diagram("mrp"),
     "backup_v_q": lambda: plotting.backup_diagram(["v_pi", "q_pi"]),
     "backup_stars": lambda: plotting.backup_diagram(["v_star", "q_star"]),
     "backup_td_mc": lambda: plotting.backup_diagram(["td0", "mc"]),

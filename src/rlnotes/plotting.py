@@ -521,7 +521,8 @@ class GraphLayout:
 _STUDENT = {"C1": (0.0, 1.0), "C2": (1.8, 1.0), "C3": (3.6, 1.0), "FB": (0.0, 2.5)}
 
 #: Default layouts of the book's models, after the lecture's and David Silver's
-#: drawings (RL course, lecture 2): the student chain, MRP (same states) and MDP.
+#: drawings (RL course, lecture 2): the student chain, MRP (same states) and MDP;
+#: and Sutton & Barto's random walk.
 LAYOUTS = MappingProxyType(
     {
         "sleep_run_icecream": GraphLayout(
@@ -549,6 +550,10 @@ LAYOUTS = MappingProxyType(
             pos={**_STUDENT, "C2": (2.0, 1.0), "C3": (4.0, 1.0), "Sleep": (4.0, 2.6)},
             dots={("C3", "Pub"): (3.0, -0.4)},
             loops={"FB": 135.0},
+        ),
+        # Sutton & Barto's random walk (Example 6.2): a row, terminal ends.
+        "random_walk": GraphLayout(
+            pos={s: (1.25 * i, 0.0) for i, s in enumerate("LABCDER")},
         ),
     }
 )
@@ -707,7 +712,10 @@ class _Placer:
         pts = self.points
         hits = (pts[:, 0] > x0) & (pts[:, 0] < x1) & (pts[:, 1] > y0) & (pts[:, 1] < y1)
         if own is not None and on_line:
-            hits &= self.owner != own
+            mine = self.owner == own
+            if np.count_nonzero(hits & mine) > 0.6 * np.count_nonzero(mine):
+                cost += 500.0  # the label would hide most of its own edge
+            hits &= ~mine
         return float(cost + 10 * np.count_nonzero(hits))
 
     def place(self, candidates, half: np.ndarray, own: int | None) -> np.ndarray:
@@ -832,7 +840,7 @@ def _graph(model, values, layout, labels, value_fmt, prob_fmt, scale):
         h = max(h, sum(e[1] for e in ext) + 0.03 * (len(ext) - 1))
     radius = max(0.3, 0.5 * np.hypot(w, h) + 0.05) / scale
     for i, s in enumerate(model.states):
-        xy = np.asarray(layout.pos[s], dtype=float) / scale
+        xy = np.asarray(layout.pos[s], dtype=float)
         nodes.append(
             _Node(
                 xy,
@@ -869,7 +877,7 @@ def _graph(model, values, layout, labels, value_fmt, prob_fmt, scale):
                     continue
                 key = (model.states[i], action)
                 if key in layout.dots:
-                    xy = np.asarray(layout.dots[key], dtype=float) / scale
+                    xy = np.asarray(layout.dots[key], dtype=float)
                 else:
                     centre = P[i, a] @ np.array([n.xy for n in nodes[:S]])
                     d = centre - nodes[i].xy
@@ -959,6 +967,16 @@ def _draw_graph(ax, nodes, edges, notes, scale):
         centre = placer.place(candidates, half, None)
         texts.append((centre, text, "reward", _ACCENT, placer.boxes[-1]))
 
+    boxes = [b for *_, b in texts]
+    boxes += [np.concatenate([n.xy - n.size, n.xy + n.size]) for n in nodes]
+    boxes += [
+        np.concatenate([e.samples.min(axis=0), e.samples.max(axis=0)]) for e in edges
+    ]
+    boxes = np.array(boxes)
+    low, high = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
+    margin = 0.06 / scale
+    if ax is None:
+        return low - margin, high + margin
     for node in nodes:
         if node.shape == "circle":
             patch = mpatches.Circle(node.xy, node.size, fc="white", ec=_INK, lw=1.3)
@@ -1018,14 +1036,6 @@ def _draw_graph(ax, nodes, edges, notes, scale):
             linespacing=1.2,
             bbox=dict(boxstyle="square,pad=0.05", fc="white", ec="none"),
         )
-    boxes = [b for *_, b in texts]
-    boxes += [np.concatenate([n.xy - n.size, n.xy + n.size]) for n in nodes]
-    boxes += [
-        np.concatenate([e.samples.min(axis=0), e.samples.max(axis=0)]) for e in edges
-    ]
-    boxes = np.array(boxes)
-    low, high = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
-    margin = 0.06 / scale
     return low - margin, high + margin
 
 
@@ -1069,9 +1079,15 @@ def model_graph(
     Returns the Figure.
     """
     scale = _checks.positive_real("scale", scale)
-    nodes, edges, notes = _graph(
-        model, values, layout, labels, value_fmt, prob_fmt, scale
-    )
+    args = (model, values, layout, labels, value_fmt, prob_fmt)
+    if ax is not None:
+        # fit the drawing to the given axes: text keeps its size, distances scale
+        box = ax.get_position()
+        size = np.array([box.width, box.height]) * ax.figure.get_size_inches()
+        for _ in range(2):
+            low, high = _draw_graph(None, *_graph(*args, scale), scale)
+            scale *= float(np.min(size / ((high - low) * scale)))
+    nodes, edges, notes = _graph(*args, scale)
     if ax is None:
         fig = plt.figure()
         ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
@@ -1095,6 +1111,10 @@ _LEVEL = 0.62  # vertical distance between levels
 #: ``kind: (title, target)`` of :func:`backup_diagram`, in the book's notation.
 BACKUPS = MappingProxyType(
     {
+        "mrp": (
+            r"$V$ of an MRP",
+            r"$\mathcal{R}_s + \gamma\sum_{s'}\mathcal{P}_{ss'} V(s')$",
+        ),
         "v_pi": (
             r"$V_\pi$: expectation",
             r"$\sum_a \pi(a|s)\,(\mathcal{R}^a_s + \gamma\sum_{s'}"
@@ -1178,7 +1198,13 @@ class _Tree:
 
 def _backup_tree(kind: str) -> _Tree:
     tree = _Tree()
-    if kind in ("v_pi", "v_star"):
+    if kind == "mrp":
+        s = tree.node(0.0, 0.0, "state")
+        leaves = tree.fan(s, "state", 3, 0.6)
+        tree.beside(s, "$s$")
+        tree.on_line(s, leaves[0], r"$\mathcal{P}_{ss'}$")
+        tree.beside(leaves[2], "$s'$")
+    elif kind in ("v_pi", "v_star"):
         s = tree.node(0.0, 0.0, "state")
         actions = tree.fan(s, "action", 3, 0.78)
         leaves = [tree.fan(a, "state", 2, 0.22) for a in actions]
@@ -1302,7 +1328,7 @@ def backup_diagram(kind, *, ax=None):
     """Backup diagram(s) in Sutton & Barto's style (Figures 3.4, 3.5, 6.x).
 
     Open circles are states, solid dots actions, a grey square the terminal
-    state, an arc a maximum. ``kind`` is one of :data:`BACKUPS` (``"v_pi"``,
+    state, an arc a maximum. ``kind`` is one of :data:`BACKUPS` (``"mrp"``, ``"v_pi"``,
     ``"q_pi"``, ``"v_star"``, ``"q_star"``, ``"td0"``, ``"mc"``, ``"sarsa"``,
     ``"q_learning"``, ``"expected_sarsa"``), or a list of them for panels side by
     side (then ``ax`` is None or one Axes per kind). Each panel has the kind's
