@@ -384,14 +384,6 @@ DIAGRAMS = {
 }
 
 
-@pytest.mark.parametrize("name", list(DIAGRAMS))
-def test_diagram_text_is_at_least_9px_in_the_column(name):
-    fig = DIAGRAMS[name]()
-    assert plotting.check_text_size(fig, width_px=720) >= 9.0
-    # and each figure fits the column unscaled (so its text keeps its size)
-    assert fig.get_tightbbox().width * 96 <= 9.6 * 96
-
-
 def notebook_svg(fig) -> str:
     """The SVG as the notebooks' inline backend writes it (setup_notebook)."""
     with matplotlib.rc_context({"svg.hashsalt": "rlnotes"}):
@@ -399,8 +391,12 @@ def notebook_svg(fig) -> str:
 
 
 @pytest.mark.parametrize("name", list(DIAGRAMS))
-def test_diagram_svg_is_byte_identical_twice(name):
-    first = notebook_svg(DIAGRAMS[name]())
+def test_diagram_is_readable_in_the_column_and_deterministic(name):
+    fig = DIAGRAMS[name]()
+    assert plotting.check_text_size(fig, width_px=720) >= 9.0
+    # each figure fits the column nearly unscaled, so its text keeps its size
+    assert fig.get_tightbbox().width <= 9.6
+    first = notebook_svg(fig)
     plt.close("all")
     second = notebook_svg(DIAGRAMS[name]())
     assert first == second
