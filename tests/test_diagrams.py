@@ -219,31 +219,48 @@ def label_boxes(fig):
     return out
 
 
+def crossing_chain():
+    """Two edges crossing in the middle: their labels must not both go there."""
+    P = np.zeros((4, 4))
+    P[0, 3] = P[1, 2] = 0.5
+    P[0, 1] = P[1, 0] = 0.5
+    P[2, 2] = P[3, 3] = 1.0
+    return rl.MarkovChain(P, ("A", "B", "C", "D"))
+
+
+CROSSING = {"A": (0.0, 0.0), "B": (2.0, 0.0), "C": (0.0, 2.0), "D": (2.0, 2.0)}
+
+
 @pytest.mark.parametrize(
-    "model, values",
+    "model, values, layout",
     [
-        (rl.examples.sleep_run_icecream(), None),
-        (rl.examples.student_chain(), None),
-        (rl.examples.student_mrp(), "compute"),
-        (rl.examples.student_mdp(), "compute"),
-        (rl.examples.random_walk(), None),
+        (rl.examples.sleep_run_icecream(), None, None),
+        (rl.examples.student_chain(), None, None),
+        (rl.examples.student_mrp(), "compute", None),
+        (rl.examples.student_mdp(), "compute", None),
+        (rl.examples.random_walk(), None, None),
+        (crossing_chain(), None, CROSSING),
     ],
-    ids=["sleep_run_icecream", "student_chain", "student_mrp", "student_mdp", "walk"],
+    ids=["sleep_run_icecream", "chain", "mrp", "mdp", "walk", "crossing"],
 )
-def test_labels_do_not_overlap_each_other_or_the_states(model, values):
-    fig = plotting.model_graph(model, values=values)
+def test_labels_do_not_overlap_each_other_or_the_states(model, values, layout):
+    fig = plotting.model_graph(model, values=values, layout=layout)
     boxes = label_boxes(fig)
     for k, (a, box_a) in enumerate(boxes):
         for b, box_b in boxes[k + 1 :]:
             assert not box_a.overlaps(box_b), (a, b)
-    renderer = fig.canvas.get_renderer()
     ax = fig.axes[0]
-    for node in patches(fig, mpatches.Circle) + patches(fig, mpatches.Rectangle):
-        extent = node.get_window_extent(renderer)
+    to_px = ax.transData.transform
+    for node in patches(fig, mpatches.Circle):
+        centre = to_px(node.center)
+        radius = to_px(np.add(node.center, (node.radius, 0)))[0] - centre[0]
         for text, box in boxes:
-            inner = extent.shrunk(0.8, 0.8).anchored("C", extent)
-            assert not inner.overlaps(box), (text, node)
-    assert ax.get_xlim()[0] < ax.get_xlim()[1]
+            nearest = np.clip(centre, [box.x0, box.y0], [box.x1, box.y1])
+            assert np.hypot(*(nearest - centre)) > radius, (text, node.center)
+    for node in patches(fig, mpatches.Rectangle):
+        extent = node.get_window_extent(fig.canvas.get_renderer())
+        for text, box in boxes:
+            assert not extent.overlaps(box), (text, node)
 
 
 def test_model_graph_bad_input():

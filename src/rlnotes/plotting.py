@@ -719,27 +719,36 @@ class _Placer:
         return float(cost + 10 * np.count_nonzero(hits))
 
     def place(self, candidates, half: np.ndarray, own: int | None) -> np.ndarray:
-        """The best of ``candidates`` ``[(centre, on_line)]``, earlier ones on ties."""
+        """The best of ``candidates`` ``[(centre, on_line, penalty)]``, earlier
+        ones on ties."""
         best, best_cost = None, np.inf
-        for k, (centre, on_line) in enumerate(candidates):
+        for k, (centre, on_line, penalty) in enumerate(candidates):
             box = np.concatenate([centre - half, centre + half])
-            cost = self.score(box, own, on_line) + 0.01 * k
+            cost = self.score(box, own, on_line) + penalty + 0.01 * k
             if cost < best_cost - 1e-9:
                 best, best_cost = (centre, box), cost
         self.boxes.append(best[1])
         return best[0]
 
 
-def _edge_candidates(edge: _Edge, half: np.ndarray) -> list:
+def _edge_candidates(edge: _Edge, half: np.ndarray, gap: float) -> list:
+    """``[(centre, on_line, penalty)]`` for an edge's label, the preferred first.
+
+    A label on a straight line, or outside a bend, clearly belongs to its edge;
+    beside a straight line or inside a bend it could be read as the neighbour's,
+    so those places cost a little more.
+    """
     out = []
+    straight = edge.loop is None and edge.rad == 0
     for point, normal, sides in edge.anchors:
-        push = abs(normal[0]) * half[0] + abs(normal[1]) * half[1] + _GAP
+        push = abs(normal[0]) * half[0] + abs(normal[1]) * half[1] + gap
         for side in sides:
             if side == "on":
-                out.append((point, True))
+                out.append((point, True, 0.0))
             else:
                 sign = 1 if side == "out" else -1
-                out.append((point + sign * push * normal, False))
+                penalty = 5.0 if straight or side == "in" else 0.0
+                out.append((point + sign * push * normal, False, penalty))
     return out
 
 
@@ -953,7 +962,7 @@ def _draw_graph(ax, nodes, edges, notes, scale):
     for k, e in enumerate(edges):
         w, h = _text_extent(e.text, _LABEL_PT)
         half = np.array([w / 2 + 0.03, h / 2 + 0.02]) / scale
-        centre = placer.place(_edge_candidates(e, half), half, k)
+        centre = placer.place(_edge_candidates(e, half, _GAP / scale), half, k)
         texts.append((centre, e.text, e.role, _INK, placer.boxes[-1]))
     for i, text, angles in notes:
         w, h = _text_extent(text, _LABEL_PT)
@@ -963,7 +972,7 @@ def _draw_graph(ax, nodes, edges, notes, scale):
         for angle in list(angles[:3]) + [np.pi * k / 6 for k in range(12)]:
             n = np.array([np.cos(angle), np.sin(angle)])
             reach = node.size + _GAP / scale + abs(n[0]) * half[0] + abs(n[1]) * half[1]
-            candidates.append((node.xy + reach * n, False))
+            candidates.append((node.xy + reach * n, False, 0.0))
         centre = placer.place(candidates, half, None)
         texts.append((centre, text, "reward", _ACCENT, placer.boxes[-1]))
 
