@@ -559,7 +559,7 @@ LAYOUTS = MappingProxyType(
 )
 
 
-def circle_layout(states: Sequence, spacing: float = 1.6) -> GraphLayout:
+def circle_layout(states: Sequence, spacing: float = 2.0) -> GraphLayout:
     """The states on a circle, clockwise from the top, ``spacing`` inches apart."""
     n = len(states)
     if n == 1:
@@ -818,7 +818,8 @@ def _wrap(label: str, size: float, width: float = 0.62) -> str:
 
 
 def _graph(model, values, layout, labels, value_fmt, prob_fmt, scale):
-    """Nodes, edges and note texts of a model, in data units of ``1/scale`` inch."""
+    """Nodes, edges and ``R = ...`` notes of a model, in layout units (``scale``
+    inches each); sizes of text and nodes are fixed in inches."""
     kind = _model_kind(model)
     layout = _resolve_layout(model, layout)
     V = _state_values(model, kind, values)
@@ -888,13 +889,16 @@ def _graph(model, values, layout, labels, value_fmt, prob_fmt, scale):
                 if key in layout.dots:
                     xy = np.asarray(layout.dots[key], dtype=float)
                 else:
+                    # half-way to the expected next position, or one unit away
+                    # from the middle of the drawing if that is the state itself
                     centre = P[i, a] @ np.array([n.xy for n in nodes[:S]])
-                    d = centre - nodes[i].xy
-                    if np.hypot(*d) < 1e-9:
+                    d = (centre - nodes[i].xy) / 2
+                    if np.hypot(*d) < 2 * radius:
                         d = nodes[i].xy - np.mean([n.xy for n in nodes[:S]], axis=0)
-                    if np.hypot(*d) < 1e-9:
-                        d = np.array([0.0, -1.0])
-                    xy = nodes[i].xy + (1.0 / scale) * d / np.hypot(*d)
+                        if np.hypot(*d) < 1e-9:
+                            d = np.array([0.0, -1.0])
+                        d = d / np.hypot(*d)
+                    xy = nodes[i].xy + d
                 nodes.append(_Node(xy, "dot", 0.055 / scale))
                 dot = len(nodes) - 1
                 edges.append(_Edge(i, dot, text, "action"))
@@ -915,11 +919,9 @@ def _graph(model, values, layout, labels, value_fmt, prob_fmt, scale):
             if given is not None:
                 e.rad = float(given)
                 continue
-            offset = (
-                0.0
-                if len(group) == 1
-                else 0.22 * (k - (len(group) - 1) / 2) * 2 / max(1, len(group) - 1)
-            )
+            # n edges between two nodes: bends spread evenly over [-0.22, 0.22]
+            n = len(group)
+            offset = 0.0 if n == 1 else 0.44 * (k / (n - 1) - 0.5)
             e.rad = offset if e.u == lo else -offset
     gap = _GAP / scale
     for e in edges:
@@ -1081,7 +1083,9 @@ def model_graph(
         in :data:`LAYOUTS`; default: the layout of the book's model with these
         states (:func:`default_layout`), else a circle.
     scale
-        Inches per layout unit; text keeps its size.
+        Inches per layout unit; text keeps its size. With ``ax`` the distances are
+        scaled to fill the axes instead (text still keeps its size, so a small
+        ``ax`` crowds the drawing: give it about the size of a standalone call).
 
     Every text's ``get_label()`` says what it is: ``"state"``, ``"value"``,
     ``"probability"``, ``"reward"`` (MRP) or ``"action"`` (MDP: name and reward).
