@@ -418,3 +418,28 @@ def test_diagram_is_readable_in_the_column_and_deterministic(name):
     second = notebook_svg(DIAGRAMS[name]())
     assert first == second
     assert not re.search(r"0x[0-9a-f]{6,}", first)
+
+
+def test_default_layouts_are_silvers_drawings_and_labels_rename():
+    for model, name in [
+        (rl.examples.student_chain(), "student_chain"),
+        (rl.examples.student_mrp(), "student_chain"),
+        (rl.examples.student_mdp(), "student_mdp"),
+        (rl.examples.sleep_run_icecream(), "sleep_run_icecream"),
+        (rl.examples.random_walk(), "random_walk"),
+    ]:
+        assert plotting.default_layout(model) is plotting.LAYOUTS[name]
+        fig = plotting.model_graph(model)
+        shapes = patches(fig, mpatches.Circle) + patches(fig, mpatches.Rectangle)
+        drawn = sorted(
+            tuple(np.round(p.center if hasattr(p, "center") else p.get_center(), 6))
+            for p in shapes
+            if not (isinstance(p, mpatches.Circle) and p.radius < 0.1)  # dots
+        )
+        expected = sorted(plotting.LAYOUTS[name].pos[s] for s in model.states)
+        np.testing.assert_allclose(drawn, expected, atol=1e-6)
+    fig = plotting.model_graph(
+        rl.examples.student_chain(), labels={"C1": "Class 1", "FB": "Facebook"}
+    )
+    names = texts(fig, "state")
+    assert names[0] == "Class 1" and names[5] == "Facebook" and names[1] == "C2"
