@@ -16,12 +16,18 @@ Conventions
 - ``epsilon`` is a number or a schedule from :mod:`rlnotes.schedules`, advanced once
   per finished episode. ``agent.epsilon`` reads the current value; assigning
   ``agent.epsilon = 0`` makes ``predict`` greedy.
-- Ties in ``argmax`` are broken at random with the agent's generator.
+- Ties in ``argmax`` are broken at random with the agent's generator (drawn only
+  when the maximum repeats).
+
+Speed: a step costs a few dictionary look-ups and Python float operations. Inputs
+are checked where they enter (``learn``, ``predict``, the constructor) with cheap
+type tests; ``epsilon`` is computed once per episode, not per step.
 """
 
 from __future__ import annotations
 
 from collections.abc import Hashable
+from math import isfinite
 from numbers import Real
 
 import numpy as np
@@ -51,6 +57,15 @@ __all__ = [
 
 def state_key(s) -> Hashable:
     """A hashable key for state ``s``: numpy values become Python scalars and tuples."""
+    kind = type(s)
+    if kind is int or kind is str:  # the common cases first: nothing to convert
+        return s
+    if kind is tuple:
+        for x in s:
+            if type(x) is not int:
+                break
+        else:
+            return s
     if isinstance(s, np.ndarray):
         s = s.tolist()
     elif isinstance(s, np.generic):
@@ -97,11 +112,34 @@ class QTable(dict):
         row = dict.get(self, state_key(s))
         return self._default if row is None else row
 
+    # ``row``: ``Q[s]`` for a key that is already a :func:`state_key` (the agents'
+    # hot path; creates the entry like ``Q[s]``).
+    row = dict.__getitem__
+
     def to_array(self, states) -> np.ndarray:
         """The (len(states), n_actions) array of ``Q[s]`` for ``states`` in order."""
         return np.array([self.peek(s) for s in states], dtype=float).reshape(
             -1, self.n_actions
         )
+
+
+def _check_reward(r) -> float:
+    if isinstance(r, bool) or not isinstance(r, Real):
+        raise TypeError(f"reward must be a real number, got {r!r}")
+    if not isfinite(r):
+        raise ValueError(f"reward must be finite, got {r}")
+    return float(r)
+
+
+def _check_terminated(t) -> bool:
+    if not isinstance(t, bool | np.bool_):
+        raise TypeError(f"t (terminated) must be a bool, got {t!r}")
+    return bool(t)
+
+
+def _max(q: np.ndarray) -> float:
+    """``max_a q[a]`` of a short row, as a Python float (faster than ``q.max()``)."""
+    return max(q.tolist())
 
 
 class TabularAgent:
@@ -142,11 +180,11 @@ class TabularAgent:
         )
         self.discount = _checks.unit_interval("discount", discount)
         self.n_actions = _checks.positive_int("n_actions", n_actions, allow_zero=False)
+        self._finished = 0  # finished episodes: the schedule's clock
         self.epsilon = epsilon
         self.rng = np.random.default_rng(seed)
         initial_value = _checks.real_array("initial_value", initial_value, ())
         self.Q = QTable(self.n_actions, float(initial_value))
-        self.episode = 0  # finished episodes: the schedule's clock
         self._pending = None  # (state, action) chosen in learn, returned by predict
 
     def __repr__(self) -> str:
@@ -155,30 +193,55 @@ class TabularAgent:
             f"n_actions={self.n_actions}, epsilon={self.schedule!r})"
         )
 
+    # epsilon = schedule(episode), computed when either changes (once per episode)
     @property
     def epsilon(self) -> float:
         """The exploration rate of the current episode."""
-        return self.schedule(self.episode)
+        return self._epsilon
 
     @epsilon.setter
     def epsilon(self, value) -> None:
-        self.schedule = as_schedule(value)
+        self.schedule = value
+
+    @property
+    def schedule(self):
+        """The exploration schedule (:mod:`rlnotes.schedules`); a number is Constant."""
+        return self._schedule
+
+    @schedule.setter
+    def schedule(self, value) -> None:
+        self._schedule = as_schedule(value)
+        self._epsilon = self._schedule(self._finished)
+
+    @property
+    def episode(self) -> int:
+        """The number of finished episodes: the schedule's clock."""
+        return self._finished
+
+    @episode.setter
+    def episode(self, value: int) -> None:
+        self._finished = _checks.positive_int("episode", value)
+        self._epsilon = self._schedule(self._finished)
 
     # -- acting ---------------------------------------------------------------------
     def _argmax(self, q: np.ndarray) -> int:
-        best = np.flatnonzero(q == q.max())
-        return int(best[0]) if len(best) == 1 else int(self.rng.choice(best))
+        values = q.tolist()
+        best = max(values)
+        if values.count(best) == 1:
+            return values.index(best)
+        return int(self.rng.choice(np.flatnonzero(q == best)))  # a tie: draw one
 
     def _choose(self, s) -> int:
         """An epsilon-greedy action in ``s`` (the only place actions are drawn)."""
-        if self.rng.random() < self.epsilon:
+        if self.rng.random() < self._epsilon:
             return int(self.rng.integers(self.n_actions))
         return self._argmax(self.Q.peek(s))
 
     def _probabilities(self, q: np.ndarray) -> np.ndarray:
         """pi(.|s) of the epsilon-greedy policy, the greedy share split among ties."""
-        best = q == q.max()
-        return self.epsilon / self.n_actions + (1 - self.epsilon) * best / best.sum()
+        best = q == max(q.tolist())
+        ties = np.count_nonzero(best)
+        return self._epsilon / self.n_actions + (1 - self._epsilon) * best / ties
 
     def policy(self, s) -> np.ndarray:
         """``pi(.|s)``: the probability of each action under the current epsilon.
@@ -197,35 +260,42 @@ class TabularAgent:
     def predict(self, s) -> int:
         """The action to take in state ``s`` (epsilon-greedy in ``Q``)."""
         s = state_key(s)
-        pending, self._pending = self._pending, None
-        if pending is not None and pending[0] == s:
-            return pending[1]
+        pending = self._pending
+        if pending is not None:
+            self._pending = None
+            if pending[0] == s:
+                return pending[1]
         return self._choose(s)
 
     # -- learning -------------------------------------------------------------------
     def learn(self, s, a, r, s1, t) -> None:
         """Update from the transition ``(s, a, r, s1)``; ``t`` is ``terminated``."""
+        # Cheap exact-type tests first; anything else goes through the full checks.
+        if type(a) is not int or not 0 <= a < self.n_actions:
+            a = self._check_action(a)
+        if type(r) is not float or not isfinite(r):
+            r = _check_reward(r)
+        if t is not True and t is not False:
+            t = _check_terminated(t)
+        self._update(state_key(s), a, r, state_key(s1), t)
+        if t:
+            self.end_episode()
+
+    def _check_action(self, a) -> int:
         if isinstance(a, bool) or not isinstance(a, int | np.integer):
             raise TypeError(
                 f"action must be an integer in [0, {self.n_actions - 1}], got {a!r}"
             )
         if not 0 <= a < self.n_actions:
             raise ValueError(f"action must be in [0, {self.n_actions - 1}], got {a}")
-        if isinstance(r, bool) or not isinstance(r, Real):
-            raise TypeError(f"reward must be a real number, got {r!r}")
-        if not np.isfinite(r):
-            raise ValueError(f"reward must be finite, got {r}")
-        if not isinstance(t, bool | np.bool_):
-            raise TypeError(f"t (terminated) must be a bool, got {t!r}")
-        self._update(state_key(s), int(a), float(r), state_key(s1), bool(t))
-        if t:
-            self.end_episode()
+        return int(a)
 
     def _update(self, s, a: int, r: float, s1, t: bool) -> None:
         raise NotImplementedError
 
     def _move(self, Q: QTable, s, a: int, target: float, alpha: float) -> None:
-        Q[s][a] += alpha * (target - Q[s][a])
+        q = Q.row(s)  # Q[s]
+        q[a] += alpha * (target - q[a])
 
     def end_episode(self) -> None:
         """Close the episode: drop the pending action and traces, advance epsilon.
@@ -245,7 +315,7 @@ class QLearningAgent(TabularAgent):
     """Q-learning (off-policy TD control): target ``r + gamma max_a' Q(s', a')``."""
 
     def _update(self, s, a, r, s1, t):
-        target = r if t else r + self.discount * self.Q.peek(s1).max()
+        target = r if t else r + self.discount * _max(self.Q.peek(s1))
         self._move(self.Q, s, a, target, self.lr)
 
 
@@ -286,7 +356,7 @@ class DoubleQLearningAgent(TabularAgent):
         A, B = (self.QA, self.QB) if self.rng.random() < 0.5 else (self.QB, self.QA)
         target = r if t else r + self.discount * B.peek(s1)[self._argmax(A.peek(s1))]
         self._move(A, s, a, target, self.lr)
-        self.Q[s][a] = (self.QA[s][a] + self.QB[s][a]) / 2
+        self.Q.row(s)[a] = (self.QA.row(s)[a] + self.QB.row(s)[a]) / 2
 
 
 class SarsaLambdaAgent(TabularAgent):
@@ -312,13 +382,15 @@ class SarsaLambdaAgent(TabularAgent):
 
     def _update(self, s, a, r, s1, t):
         value, keep = (0.0, False) if t else self._target(s1, t)
-        delta = r + self.discount * value - self.Q[s][a]
-        E_s = self.E.setdefault(s, np.zeros(self.n_actions))
+        delta = r + self.discount * value - self.Q.row(s)[a]
+        E_s = self.E.get(s)
+        if E_s is None:
+            E_s = self.E[s] = np.zeros(self.n_actions)
         E_s[a] = E_s[a] + 1 if self.trace == "accumulating" else 1.0
-        decay = self.discount * self.lam
+        decay, step, Q = self.discount * self.lam, self.lr * delta, self.Q
         for state, e in self.E.items():
-            q = self.Q[state]
-            q += self.lr * delta * e
+            q = Q.row(state)
+            q += step * e
             e *= decay
         if not keep:
             self.E.clear()
@@ -338,7 +410,8 @@ class WatkinsQLambdaAgent(SarsaLambdaAgent):
     def _target(self, s1, t):
         q1 = self.Q.peek(s1)
         a1 = self._next_action(s1)
-        return q1.max(), bool(q1[a1] == q1.max())
+        best = _max(q1)
+        return best, bool(q1[a1] == best)
 
 
 class MonteCarloControlAgent(TabularAgent):
