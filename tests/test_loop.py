@@ -163,13 +163,13 @@ def test_rollout_is_lazy():
     assert [t.s for t in steps] == [4, 5] and actions == [3, 4, 5]
 
 
-def test_progress_counter(capsys):
+def test_progress_bar_is_tqdm_and_off_by_default(capsys):
     env = gym.make("rlnotes/RandomWalk-v0")
     rl.run_episodes(Scripted(RIGHT), env, 3, progress=True)
     err = capsys.readouterr().err
-    assert "episode 3/3" in err
+    assert "episodes: 100%" in err and "3/3" in err  # tqdm's bar, on stderr
     rl.run_episodes(Scripted(RIGHT), env, 3)
-    assert capsys.readouterr().err == ""
+    assert capsys.readouterr() == ("", "")
 
 
 def test_zero_episodes_give_an_empty_frame():

@@ -2,17 +2,49 @@
 
 :func:`rollout` is the one place that steps an environment; :func:`run_episodes`
 (agents) and the prediction methods (:mod:`rlnotes.mc`, :mod:`rlnotes.td`) use it.
+
+Nothing runs forever: ``run_episodes`` and the prediction methods cut every episode
+at ``max_steps`` (default :data:`MAX_STEPS`, 10 000 steps) and, when that default
+cut an episode, say so with an :class:`EpisodeLimitWarning`: an environment that
+never terminates (or a greedy agent walking into a wall for ever) then ends with a
+message instead of hanging.
 """
 
 from __future__ import annotations
 
-import sys
+import warnings
 from collections.abc import Callable, Iterator
 from typing import NamedTuple
 
-import pandas as pd
-
 from . import _checks
+
+#: Default step limit per episode of ``run_episodes``, ``mc_prediction`` and
+#: ``td0_prediction``.
+MAX_STEPS = 10_000
+
+
+class EpisodeLimitWarning(UserWarning):
+    """Episodes were cut at the default ``max_steps`` before they terminated."""
+
+
+def check_max_steps(max_steps) -> int | None:
+    """``max_steps`` as an int >= 1, or ``None`` (no limit: the caller's choice)."""
+    if max_steps is None:
+        return None
+    return _checks.positive_int("max_steps", max_steps, allow_zero=False)
+
+
+def warn_truncated(where: str, cut: int, episodes: int, max_steps: int | None):
+    """Warn if the default limit cut ``cut`` of ``episodes`` episodes."""
+    if cut and max_steps == MAX_STEPS:
+        warnings.warn(
+            f"{where}: {cut} of {episodes} episodes did not terminate within "
+            f"max_steps={max_steps} steps and were truncated. Does the environment "
+            "reach a terminal state under this policy? Pass max_steps=... to change "
+            "the limit (None: no limit).",
+            EpisodeLimitWarning,
+            stacklevel=3,
+        )
 
 
 class Transition(NamedTuple):
@@ -35,29 +67,41 @@ def rollout(
     action is chosen. ``max_steps`` truncates the episode (like a ``TimeLimit``);
     ``seed`` is passed to ``env.reset``.
     """
+    return map(Transition._make, _steps(env, act, seed, max_steps))
+
+
+def _steps(env, act: Callable, seed, max_steps) -> Iterator[tuple]:
+    """:func:`rollout`'s loop, yielding plain tuples (the run loop's fast path)."""
     s, _ = env.reset(seed=seed)
+    limit = -1 if max_steps is None else max_steps
     steps = 0
     while True:
         a = act(s)
         s1, r, terminated, truncated, _ = env.step(a)
         steps += 1
         terminated = bool(terminated)
-        truncated = bool(truncated) or (max_steps is not None and steps >= max_steps)
-        yield Transition(s, a, float(r), s1, terminated, truncated and not terminated)
+        truncated = (bool(truncated) or steps == limit) and not terminated
+        yield s, a, float(r), s1, terminated, truncated
         if terminated or truncated:
             return
         s = s1
+
+
+def _progress_bar(episodes: int):
+    from tqdm.auto import tqdm  # deferred: only when a bar is asked for
+
+    return tqdm(total=episodes, unit="episode", desc="episodes")
 
 
 def run_episodes(
     agent,
     env,
     episodes: int,
-    max_steps: int | None = None,
+    max_steps: int | None = MAX_STEPS,
     seed: int | None = None,
     learn: bool = True,
     progress: bool = False,
-) -> pd.DataFrame:
+):
     """Run ``agent`` for ``episodes`` episodes of ``env`` and record each one.
 
     Parameters
@@ -69,15 +113,20 @@ def run_episodes(
         update bootstraps, but pending actions and traces must not carry over).
     env
         A gymnasium environment.
-    episodes, max_steps
-        Number of episodes; optional step limit per episode (truncation).
+    episodes
+        Number of episodes.
+    max_steps
+        Step limit per episode (truncation), default :data:`MAX_STEPS`; an
+        :class:`EpisodeLimitWarning` says when the default cut an episode.
+        ``None``: no limit (an episode that never terminates then never returns).
     seed
         ``env.reset(seed=seed)`` on the first episode only; the environment's
         generator then continues. The agent has its own generator.
     learn
         ``False`` evaluates the agent: ``learn`` and ``end_episode`` are not called.
     progress
-        Print an episode counter on stderr.
+        Show a progress bar (``tqdm.auto``) over the episodes; off by default, so
+        that notebook outputs stay deterministic.
 
     Returns
     -------
@@ -85,31 +134,37 @@ def run_episodes(
         One row per episode: ``episode``, ``steps``, ``return`` (undiscounted sum of
         rewards), ``terminated``, ``truncated``.
     """
+    import pandas as pd  # deferred: ``import rlnotes`` stays fast
+
     episodes = _checks.positive_int("episodes", episodes)
-    if max_steps is not None:
-        max_steps = _checks.positive_int("max_steps", max_steps, allow_zero=False)
+    max_steps = check_max_steps(max_steps)
     if not callable(getattr(agent, "predict", None)) or not callable(
         getattr(agent, "learn", None)
     ):
         raise TypeError(f"agent must have predict(s) and learn(...), got {agent!r}")
     end_episode = getattr(agent, "end_episode", None)
-    rows = []
+    update = agent.learn if learn else None
+    bar = _progress_bar(episodes) if progress else None
+    rows, cut = [], 0
     for i in range(episodes):
-        steps, G, step = 0, 0.0, None
-        for step in rollout(
-            env, agent.predict, seed=seed if i == 0 else None, max_steps=max_steps
+        steps, G = 0, 0.0
+        # the last step's flags are read after the loop
+        for s, a, r, s1, terminated, truncated in _steps(  # noqa: B007
+            env, agent.predict, seed if i == 0 else None, max_steps
         ):
-            if learn:
-                agent.learn(step.s, step.a, step.r, step.s1, step.terminated)
+            if update is not None:
+                update(s, a, r, s1, terminated)
             steps += 1
-            G += step.r
-        if learn and step.truncated and end_episode is not None:
+            G += r
+        if truncated and update is not None and end_episode is not None:
             end_episode()
-        rows.append((i, steps, G, step.terminated, step.truncated))
-        if progress and (i + 1 == episodes or (i + 1) % max(1, episodes // 100) == 0):
-            print(f"\repisode {i + 1}/{episodes}", end="", file=sys.stderr, flush=True)
-    if progress:
-        print(file=sys.stderr)
+        cut += truncated and steps == max_steps
+        rows.append((i, steps, G, terminated, truncated))
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    warn_truncated("run_episodes", cut, episodes, max_steps)
     frame = pd.DataFrame(
         rows, columns=["episode", "steps", "return", "terminated", "truncated"]
     )

@@ -12,7 +12,7 @@ from collections.abc import Callable
 import numpy as np
 
 from . import _checks
-from .loop import rollout
+from .loop import MAX_STEPS, _steps, check_max_steps, warn_truncated
 from .returns import returns
 
 
@@ -70,7 +70,7 @@ def mc_prediction(
     *,
     alpha: float | None = None,
     V0=0.0,
-    max_steps: int | None = None,
+    max_steps: int | None = MAX_STEPS,
     history: bool = False,
 ) -> np.ndarray:
     """Estimate ``V_pi`` of a Discrete-observation ``env`` from sampled episodes.
@@ -93,7 +93,10 @@ def mc_prediction(
     V0
         Initial estimate, a number or an array of length n.
     max_steps
-        Truncate episodes; a truncated episode has no returns and is not used.
+        Truncate episodes after this many steps (default
+        :data:`rlnotes.loop.MAX_STEPS`; ``None``: no limit). A truncated episode has
+        no returns and is not used; an :class:`~rlnotes.loop.EpisodeLimitWarning`
+        says when the default limit cut episodes.
     history
         Return the (episodes, n) array of the estimates after each episode.
 
@@ -104,23 +107,26 @@ def mc_prediction(
         at termination get value 0; unvisited states keep ``V0``.
     """
     episodes, gamma, alpha = _check(episodes, gamma, alpha)
+    max_steps = check_max_steps(max_steps)
     act, V = _prepare(env, policy, V0, seed)
     N = np.zeros(len(V), dtype=int)
     H = np.empty((episodes, len(V)))
+    cut = 0
     for i in range(episodes):
-        episode = list(
-            rollout(env, act, seed=seed if i == 0 else None, max_steps=max_steps)
-        )
-        if episode[-1].terminated:
-            V[episode[-1].s1] = 0.0
-            G = returns([step.r for step in episode], gamma)
+        episode = list(_steps(env, act, seed if i == 0 else None, max_steps))
+        *_, s1, terminated, truncated = episode[-1]
+        cut += truncated and len(episode) == max_steps
+        if terminated:
+            V[s1] = 0.0
+            G = returns([r for _, _, r, *_ in episode], gamma)
             seen = set()
-            for step, g in zip(episode, G, strict=True):
-                s = int(step.s)
+            for (s, *_), g in zip(episode, G, strict=True):
+                s = int(s)
                 if first_visit and s in seen:
                     continue
                 seen.add(s)
                 N[s] += 1
                 V[s] += (alpha if alpha is not None else 1.0 / N[s]) * (g - V[s])
         H[i] = V
+    warn_truncated("mc_prediction", cut, episodes, max_steps)
     return H if history else V

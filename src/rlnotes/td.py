@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .loop import rollout
+from .loop import MAX_STEPS, _steps, check_max_steps, warn_truncated
 from .mc import _check, _prepare
 
 
@@ -21,14 +21,16 @@ def td0_prediction(
     seed: int | None = None,
     V0=0.0,
     *,
-    max_steps: int | None = None,
+    max_steps: int | None = MAX_STEPS,
     history: bool = False,
 ) -> np.ndarray:
     """Estimate ``V_pi`` of a Discrete-observation ``env`` online with TD(0).
 
-    ``policy``, ``seed``, ``V0``, ``max_steps`` and ``history`` as in
-    :func:`rlnotes.mc.mc_prediction`. A terminal transition does not bootstrap (the
-    state entered gets value 0); a truncated one does, from ``V(s1)``.
+    ``policy``, ``seed``, ``V0``, ``max_steps`` (default
+    :data:`rlnotes.loop.MAX_STEPS`, with a warning when it cuts episodes) and
+    ``history`` as in :func:`rlnotes.mc.mc_prediction`. A terminal transition
+    does not bootstrap (the state entered gets value 0); a truncated one does,
+    from ``V(s1)``.
 
     Returns
     -------
@@ -39,15 +41,22 @@ def td0_prediction(
     episodes, gamma, alpha = _check(episodes, gamma, alpha)
     if alpha is None:
         raise TypeError("alpha must be a real number in (0, 1], got None")
+    max_steps = check_max_steps(max_steps)
     act, V = _prepare(env, policy, V0, seed)
     H = np.empty((episodes, len(V)))
+    cut = 0
     for i in range(episodes):
-        for step in rollout(
-            env, act, seed=seed if i == 0 else None, max_steps=max_steps
+        steps = 0
+        # the last step's ``truncated`` is read after the loop
+        for s, _, r, s1, terminated, truncated in _steps(  # noqa: B007
+            env, act, seed if i == 0 else None, max_steps
         ):
-            s, s1 = int(step.s), int(step.s1)
-            if step.terminated:
+            s, s1 = int(s), int(s1)
+            if terminated:
                 V[s1] = 0.0
-            V[s] += alpha * (step.r + gamma * V[s1] - V[s])
+            V[s] += alpha * (r + gamma * V[s1] - V[s])
+            steps += 1
+        cut += truncated and steps == max_steps
         H[i] = V
+    warn_truncated("td0_prediction", cut, episodes, max_steps)
     return H if history else V
