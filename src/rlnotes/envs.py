@@ -18,10 +18,13 @@ Common behaviour
   (the student MDP, the random walk). A table passed in is checked to average to
   ``R``.
 - **Episode end.** ``terminated`` is true on entering a terminal state.
-  ``truncated`` is always false; registered ids with a step limit get gymnasium's
-  ``TimeLimit``. Calling ``step`` after the episode ended, or before ``reset``,
-  raises ``RuntimeError``: call ``reset`` (the MDP's terminal states are
-  absorbing, but continuing an ended episode is almost always a bug).
+  ``MDPEnv`` itself never truncates; every registered id below has a step limit
+  (gymnasium's ``TimeLimit``, ``max_episode_steps`` in :data:`ENV_IDS`, well above
+  the episodes the book runs), so that no episode runs for ever. Pass
+  ``max_episode_steps=`` to ``gymnasium.make`` to change it. Calling ``step``
+  after the episode ended, or before ``reset``, raises ``RuntimeError``: call
+  ``reset`` (the MDP's terminal states are absorbing, but continuing an ended
+  episode is almost always a bug).
 - **Actions** are the indices of ``mdp.actions`` (for grids ``0 up, 1 down,
   2 right, 3 left``). A non-integer action raises ``TypeError``, one out of range
   or not allowed in the current state ``ValueError``.
@@ -62,8 +65,8 @@ Registered environments
     *Actions*: ``Discrete(4)`` as above. *Observations*: ``(row, col)`` in
     ``Tuple((Discrete(7), Discrete(10)))`` (or ``observation="index"``).
     *Rewards*: -1 per step. *Start*: ``(3, 0)``. *Episode end*: the goal
-    ``(3, 7)`` is entered; no step limit (pass ``max_episode_steps`` to
-    ``gymnasium.make`` for one).
+    ``(3, 7)`` is entered, or 10 000 steps (truncation; the first episodes of an
+    epsilon-greedy learner from ``Q = 0`` take a few hundred to a few thousand).
 
 ``rlnotes/RandomWalk-v0``: Sutton & Barto's Example 6.2
 (:func:`rlnotes.examples.random_walk`).
@@ -71,7 +74,9 @@ Registered environments
     *Actions*: ``Discrete(2)``: 0 left, 1 right (deterministic).
     *Observations*: ``Discrete(7)``, the state index: 0 is ``L``, 1..5 are A..E,
     6 is ``R``. *Rewards*: +1 on entering ``R``, else 0. *Start*: ``C`` (index 3).
-    *Episode end*: either end is entered.
+    *Episode end*: either end is entered, or 1 000 steps (truncation; a random
+    episode takes 9 steps on average, and one of more than 1 000 steps has
+    probability below 1e-60).
 
 ``rlnotes/GridWorld4x3-v0``: Russell & Norvig's 4x3 world
 (:func:`rlnotes.examples.russell_norvig_4x3`).
@@ -81,13 +86,16 @@ Registered environments
     *Actions*: ``Discrete(4)`` as above. *Observations*: ``(row, col)`` in
     ``Tuple((Discrete(3), Discrete(4)))`` (or ``observation="index"``).
     *Rewards*: ``reward`` (default -0.04) per move, plus +1 or -1 on the move into
-    an exit. *Start*: ``(2, 0)``. *Episode end*: an exit is entered.
+    an exit. *Start*: ``(2, 0)``. *Episode end*: an exit is entered, or 1 000
+    steps (truncation; slipping ends even a policy that pushes into a wall).
     *Arguments*: ``reward=-0.04``.
 
 Arguments common to the grid ids: ``render_mode`` (``None``, ``"ansi"``,
 ``"rgb_array"``), ``observation`` (``"cell"`` or ``"index"``).
 
-Version history: v0, first version.
+Version history: v0, first version (the step limits of WindyGridworld, RandomWalk
+and GridWorld4x3 were added later; they do not change any episode that ends before
+them).
 """
 
 from __future__ import annotations
@@ -423,13 +431,13 @@ class RandomWalkEnv(MDPEnv):
         super().__init__(examples.random_walk(), start="C", render_mode=render_mode)
 
 
-#: id -> (entry point, max_episode_steps)
+#: id -> (entry point, max_episode_steps): every id has a step limit.
 ENV_IDS = {
-    "rlnotes/Maze-5x5-v0": ("rlnotes.envs:MazeEnv", 200),
+    "rlnotes/Maze-5x5-v0": ("rlnotes.envs:MazeEnv", 200),  # the lecture's MAX_STEPS
     "rlnotes/Assignment-v0": ("rlnotes.envs:AssignmentEnv", 200),
-    "rlnotes/WindyGridworld-v0": ("rlnotes.envs:WindyGridworldEnv", None),
-    "rlnotes/RandomWalk-v0": ("rlnotes.envs:RandomWalkEnv", None),
-    "rlnotes/GridWorld4x3-v0": ("rlnotes.envs:GridWorld4x3Env", None),
+    "rlnotes/WindyGridworld-v0": ("rlnotes.envs:WindyGridworldEnv", 10_000),
+    "rlnotes/RandomWalk-v0": ("rlnotes.envs:RandomWalkEnv", 1_000),
+    "rlnotes/GridWorld4x3-v0": ("rlnotes.envs:GridWorld4x3Env", 1_000),
 }
 
 
