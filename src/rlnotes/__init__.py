@@ -4,9 +4,14 @@ The core is the tabular model (``MarkovChain``, ``MRP``, ``MDP``); dynamic
 programming (:mod:`rlnotes.dp`) and the classic examples (:mod:`rlnotes.examples`)
 are built on it. Importing the package registers its gymnasium environments
 (:mod:`rlnotes.envs`), e.g. ``gymnasium.make("rlnotes/Maze-5x5-v0")``.
+
+:mod:`rlnotes.plotting` (and with it matplotlib) is imported on first use of
+``rlnotes.plotting``, so that ``import rlnotes`` stays fast.
 """
 
-from . import agents, dp, envs, examples, grid, loop, mc, plotting, schedules, td
+import importlib
+
+from . import agents, dp, envs, examples, grid, loop, mc, schedules, td
 from .loop import run_episodes
 from .models import MDP, MRP, MarkovChain, q_from_v
 from .policies import (
@@ -42,3 +47,16 @@ __all__ = [
 ]
 
 __version__ = "0.1.0"
+
+_LAZY = ("plotting",)
+
+
+def __getattr__(name: str):
+    """Import the lazy submodules (``plotting``) on first access."""
+    if name in _LAZY:
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
