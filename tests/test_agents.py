@@ -392,3 +392,71 @@ def test_policy_is_the_epsilon_greedy_distribution_predict_draws_from():
     agent.epsilon = 0.0
     np.testing.assert_allclose(agent.policy((0, 0)), [0.0, 0.5, 0.5, 0.0])
     np.testing.assert_allclose(agent.policy("unseen"), [0.25] * 4)
+
+
+# -- the fast path keeps the textbook code's random stream -----------------------------
+# Computed with the code before the per-step fast path (rlnotes 0.1.0 as of issue 8):
+# total steps of 20 maze episodes and the sum of the learned Q table, exactly. A
+# change in how the agents draw random numbers, or in the float operations of an
+# update, changes these (and the learning results the notebooks print).
+REFERENCE_RUNS = [
+    (A.QLearningAgent, {}, 760, -14.590013015550225),
+    (A.SarsaAgent, {}, 890, -22.35904249685101),
+    (A.ExpectedSarsaAgent, {}, 835, -21.757236325939935),
+    (A.DoubleQLearningAgent, {}, 1206, -26.938081125095163),
+    (A.SarsaLambdaAgent, {"lam": 0.9}, 448, -33.10613374818014),
+    (A.SarsaLambdaAgent, {"lam": 0.9, "trace": "replacing"}, 760, -47.941373786524366),
+    (A.WatkinsQLambdaAgent, {"lam": 0.9}, 532, -21.961470676774425),
+    (A.MonteCarloControlAgent, {"initial_value": -2.0}, 3733, -118.91368933483075),
+]
+
+
+@pytest.mark.parametrize(("cls", "kwargs", "steps", "q_sum"), REFERENCE_RUNS)
+def test_learning_results_are_those_of_the_reference_implementation(
+    cls, kwargs, steps, q_sum
+):
+    env = gym.make("rlnotes/Maze-5x5-v0")
+    agent = cls(0.5, 0.95, n_actions=4, epsilon=0.2, seed=3, **kwargs)
+    frame = rl.run_episodes(agent, env, 20, seed=3)
+    Q = agent.Q.to_array(env.unwrapped.mdp.states)
+    assert int(frame["steps"].sum()) == steps
+    assert float(Q.sum()) == q_sum
+
+
+def test_greedy_choice_draws_a_random_number_only_for_a_tie():
+    agent = A.QLearningAgent(0.5, 1.0, n_actions=4, epsilon=0.0, seed=0)
+    agent.Q[0] = [0.0, 2.0, 1.0, 2.0 - 1e-12]
+    state = agent.rng.bit_generator.state
+    assert agent._argmax(agent.Q[0]) == 1
+    assert agent.rng.bit_generator.state == state  # a unique maximum: no draw
+    agent.Q[0] = [0.0, 2.0, 1.0, 2.0]
+    assert {agent._argmax(agent.Q[0]) for _ in range(30)} == {1, 3}
+    assert agent.rng.bit_generator.state != state
+
+
+def test_epsilon_follows_the_schedule_the_episode_and_assignments():
+    schedule = A.LinearDecay(start=1.0, end=0.0, steps=10)
+    agent = A.SarsaAgent(0.5, 1.0, n_actions=2, epsilon=schedule, seed=0)
+    assert agent.epsilon == 1.0
+    agent.end_episode()
+    assert agent.episode == 1 and agent.epsilon == pytest.approx(0.9)
+    agent.episode = 5  # restarting or moving the schedule's clock
+    assert agent.epsilon == pytest.approx(0.5)
+    agent.schedule = A.ExponentialDecay(start=0.8, decay=0.5)
+    assert agent.epsilon == pytest.approx(0.8 * 0.5**5)
+    agent.epsilon = 0.0
+    assert agent.epsilon == 0.0 and {agent.predict(0) for _ in range(20)} <= {0, 1}
+    with pytest.raises(ValueError, match="episode must be >= 0"):
+        agent.episode = -1
+    with pytest.raises(TypeError, match="schedule from rlnotes.schedules"):
+        agent.schedule = lambda k: 0.1
+
+
+def test_q_table_rows_are_the_live_arrays_the_agents_update():
+    agent = A.QLearningAgent(1.0, 1.0, n_actions=2, seed=0)
+    row = agent.Q[7]
+    agent.learn(7, 1, 3.0, 8, True)
+    assert row[1] == 3.0 and agent.Q[np.int64(7)] is row
+    agent.learn((0, 1), 0, 1.0, (0, 2), True)
+    agent.learn((np.int64(0), 1), 0, 1.0, (0, 2), True)  # the same key
+    assert list(agent.Q) == [7, (0, 1)] and agent.Q[(0, 1)][0] == 1.0

@@ -60,6 +60,9 @@ def test_registration_is_idempotent():
         assert env_id in gymnasium.registry
     assert gymnasium.spec("rlnotes/Maze-5x5-v0").max_episode_steps == 200
     assert gymnasium.spec("rlnotes/Assignment-v0").max_episode_steps == 200
+    assert gymnasium.spec("rlnotes/WindyGridworld-v0").max_episode_steps == 10_000
+    assert gymnasium.spec("rlnotes/RandomWalk-v0").max_episode_steps == 1_000
+    assert gymnasium.spec("rlnotes/GridWorld4x3-v0").max_episode_steps == 1_000
 
 
 # --- sampling is the MDP ------------------------------------------------------------

@@ -1,5 +1,7 @@
 """run_episodes: the record it returns, truncation, evaluation and seeding."""
 
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pandas as pd
@@ -188,3 +190,66 @@ def test_bad_arguments():
         rl.run_episodes(Scripted(RIGHT), env, 1, max_steps=0)
     with pytest.raises(TypeError, match=r"agent must have predict\(s\) and learn"):
         rl.run_episodes(object(), env, 1)
+
+
+# -- nothing hangs: the default episode limit ------------------------------------------
+def cycle_env():
+    """An MDPEnv of a two-state cycle with no terminal state: it never terminates."""
+    P = np.array([[[0.0, 1.0]], [[1.0, 0.0]]])  # one action: swap states
+    return rl.envs.MDPEnv(rl.MDP(P, np.full((2, 1), -1.0), 0.9))
+
+
+def test_run_episodes_ends_a_never_terminating_episode_with_a_warning():
+    env = cycle_env()
+    agent = A.QLearningAgent(0.5, 0.9, n_actions=1, seed=0)
+    with pytest.warns(
+        rl.loop.EpisodeLimitWarning,
+        match=r"run_episodes: 2 of 2 episodes did not terminate within "
+        r"max_steps=10000 steps and were truncated",
+    ):
+        frame = rl.run_episodes(agent, env, 2)
+    assert frame["steps"].tolist() == [rl.loop.MAX_STEPS] * 2
+    assert frame["truncated"].all() and not frame["terminated"].any()
+    assert agent.episode == 2  # end_episode() was called after each cut
+
+
+def test_a_limit_chosen_by_the_caller_or_the_environment_does_not_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # any warning fails the test
+        frame = rl.run_episodes(Scripted(0), cycle_env(), 3, max_steps=5)
+        assert (frame["steps"] == 5).all() and frame["truncated"].all()
+        limited = gym.make("CliffWalking-v1", max_episode_steps=20)
+        frame = rl.run_episodes(Scripted(0), limited, 2)  # "up" for ever
+        assert (frame["steps"] == 20).all() and frame["truncated"].all()
+        # max_steps=None: no limit, as before (this episode terminates)
+        walk = gym.make("rlnotes/RandomWalk-v0")
+        assert (
+            rl.run_episodes(Scripted(RIGHT), walk, 1, max_steps=None)["steps"][0] == 3
+        )
+
+
+def test_every_registered_id_has_a_step_limit():
+    for env_id, (_, limit) in rl.envs.ENV_IDS.items():
+        assert isinstance(limit, int) and limit >= 200, env_id
+        assert gym.spec(env_id).max_episode_steps == limit
+        assert gym.make(env_id).spec.max_episode_steps == limit
+
+
+def test_a_greedy_agent_stuck_against_a_wall_is_cut_by_the_time_limit():
+    # Q-learning with epsilon 0 and pessimistic Q = -5 in the maze: the lecture's
+    # agent that walks into the wall for ever (chapter 7); the env's limit ends it.
+    maze = gym.make("rlnotes/Maze-5x5-v0")
+    agent = A.QLearningAgent(0.99, 0.95, n_actions=4, epsilon=0.0, initial_value=-5.0)
+    frame = rl.run_episodes(agent, maze, 3, seed=0)
+    assert (frame["steps"] == 200).all() and frame["truncated"].all()
+
+
+# -- the fast path: the same random stream as the textbook code ------------------------
+def test_the_run_loop_does_not_build_a_transition_per_step(monkeypatch):
+    made = []
+    monkeypatch.setattr(Transition, "_make", lambda t: made.append(t) or t)
+    env = gym.make("rlnotes/RandomWalk-v0")
+    rl.run_episodes(Scripted(RIGHT), env, 2)
+    assert made == []
+    list(rollout(env, lambda s: RIGHT))  # rollout still yields Transitions
+    assert len(made) == 3

@@ -1,6 +1,8 @@
 """MC and TD(0) prediction: exact updates, the random walk (S&B Example 6.2), and the
 exact values of dynamic programming."""
 
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -181,3 +183,33 @@ def test_bad_arguments(walk):
         td0_prediction(walk, UNIFORM, 1, 0.1, 1.0, V0=np.zeros(5))
     with pytest.raises(TypeError, match="Discrete observation and action spaces"):
         mc_prediction(gym.make("rlnotes/Maze-5x5-v0"), np.full((17, 4), 0.25), 1, 1.0)
+
+
+# -- nothing hangs: the default episode limit ------------------------------------------
+def test_prediction_on_a_never_terminating_env_ends_with_a_warning():
+    P = np.array([[[0.0, 1.0]], [[1.0, 0.0]]])  # two states swapping, no terminal
+    env = rl.envs.MDPEnv(rl.MDP(P, np.full((2, 1), -1.0), 0.9))
+    pi = np.ones((2, 1))
+    with pytest.warns(
+        rl.loop.EpisodeLimitWarning,
+        match=r"mc_prediction: 2 of 2 episodes did not terminate within "
+        r"max_steps=10000",
+    ):
+        V = mc_prediction(env, pi, 2, 0.9, seed=0)
+    np.testing.assert_array_equal(V, [0.0, 0.0])  # truncated episodes are not used
+    with pytest.warns(rl.loop.EpisodeLimitWarning, match="td0_prediction: 1 of 1"):
+        V = td0_prediction(env, pi, 1, 0.1, 0.9, seed=0)
+    assert np.all(V < -1)  # it learned from the 10 000 steps it made
+
+
+def test_prediction_max_steps_chosen_by_the_caller(walk):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for method, args in ((mc_prediction, (1.0,)), (td0_prediction, (0.1, 1.0))):
+            method(walk, UNIFORM, 20, *args, seed=0, max_steps=2)
+            method(walk, UNIFORM, 20, *args, seed=0, max_steps=None)
+    for bad, error in ((0, ValueError), (2.5, TypeError)):
+        with pytest.raises(error, match="max_steps must be"):
+            mc_prediction(walk, UNIFORM, 1, 1.0, max_steps=bad)
+        with pytest.raises(error, match="max_steps must be"):
+            td0_prediction(walk, UNIFORM, 1, 0.1, 1.0, max_steps=bad)
