@@ -9,7 +9,13 @@ Checked for every notebook:
 * code cells were run top to bottom in one session (execution counts 1, 2, ...);
 * printed output is one stream output per stream and cell: ipykernel flushes
   stdout every 0.2 s, so under load one ``print`` can arrive split in two, which
-  would make re-execution differ.
+  would make re-execution differ;
+* every code cell with source has stored outputs, unless it is tagged
+  ``no-output`` (cell metadata ``"tags": ["no-output"]``): a cell that prints
+  nothing on purpose (imports, definitions). Otherwise a notebook saved without
+  its outputs (``nbstripout --keep-count``) would pass nbval, which then has
+  nothing to compare. A ``no-output`` cell that does have outputs is reported
+  too (the tag is stale).
 
 ``--fix`` rewrites the kernelspec, drops timing metadata and merges split
 streams; it is run by
@@ -23,6 +29,8 @@ import sys
 from pathlib import Path
 
 import nbformat
+
+NO_OUTPUT_TAG = "no-output"
 
 KERNELSPEC = {
     "display_name": "Python 3 (ipykernel)",
@@ -50,6 +58,17 @@ def problems(nb: nbformat.NotebookNode) -> list[str]:
             expected += 1
             if _split_streams(cell.get("outputs", [])):
                 found.append(f"cell {i} has split stream outputs (run `make execute`)")
+            tagged = NO_OUTPUT_TAG in cell.get("metadata", {}).get("tags", [])
+            name = f"cell {i} (id {cell.get('id')})"
+            if not cell.get("outputs") and not tagged:
+                found.append(
+                    f"{name} has no stored output: run `make execute`, or tag it "
+                    f"{NO_OUTPUT_TAG!r} if it prints nothing on purpose"
+                )
+            elif cell.get("outputs") and tagged:
+                found.append(
+                    f"{name} is tagged {NO_OUTPUT_TAG!r} but has outputs: drop the tag"
+                )
     return found
 
 

@@ -1,0 +1,110 @@
+"""The notebook guarantees themselves: nbval fails on a changed output, nbcheck on
+missing outputs, and ``make execute`` writes notebooks atomically."""
+
+import copy
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+
+import execute  # noqa: E402  (scripts/execute.py)
+import nbcheck  # noqa: E402  (scripts/nbcheck.py)
+
+SOURCE = ROOT / "book" / "01_markov_processes.ipynb"
+
+
+def small_copy() -> nbformat.NotebookNode:
+    """The chapter's first code cells, up to the first one that prints (stdout)."""
+    nb = nbformat.read(SOURCE, as_version=4)
+    cells = []
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        cells.append(cell)
+        if any(out.output_type == "stream" for out in cell.outputs):
+            break
+    small = copy.deepcopy(nb)
+    small.cells = cells
+    return small
+
+
+def nbval(path: Path) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "pytest", "--nbval", "--nbval-current-env"]
+        + ["-p", "no:cacheprovider", "-q", "-p", "no:xdist", str(path)],
+        cwd=path.parent,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+@pytest.mark.timeout(600)  # two kernels under nbval
+def test_nbval_fails_when_one_stored_output_differs(tmp_path):
+    nb = small_copy()
+    assert len(nb.cells) >= 3 and not nbcheck.problems(nb)
+    path = tmp_path / "small.ipynb"
+    nbformat.write(nb, path)
+    unchanged = nbval(path)
+    assert unchanged.returncode == 0, unchanged.stdout[-2000:]
+    stream = next(o for o in nb.cells[-1].outputs if o.output_type == "stream")
+    stream.text = stream.text.replace("0", "1", 1) if "0" in stream.text else "x"
+    nbformat.write(nb, path)
+    changed = nbval(path)
+    assert changed.returncode == 1, changed.stdout[-2000:]
+    assert "1 failed" in changed.stdout
+
+
+def test_nbcheck_refuses_a_notebook_stored_without_outputs():
+    nb = small_copy()
+    stripped = copy.deepcopy(nb)
+    for cell in stripped.cells:
+        cell.outputs = []  # nbstripout --keep-count: counts kept, outputs gone
+    found = nbcheck.problems(stripped)
+    untagged = [
+        c for c in nb.cells if nbcheck.NO_OUTPUT_TAG not in c.metadata.get("tags", [])
+    ]
+    assert len(found) == len(untagged) >= 2
+    assert all("has no stored output" in problem for problem in found)
+
+
+def test_nbcheck_flags_a_stale_no_output_tag():
+    nb = small_copy()
+    cell = nb.cells[-1]
+    cell.metadata["tags"] = [nbcheck.NO_OUTPUT_TAG]
+    assert nbcheck.problems(nb) == [
+        f"cell {len(nb.cells) - 1} (id {cell.id}) is tagged 'no-output' but has "
+        "outputs: drop the tag"
+    ]
+
+
+def test_the_book_tags_only_cells_without_outputs():
+    for path in sorted((ROOT / "book").glob("*.ipynb")):
+        assert nbcheck.problems(nbformat.read(path, as_version=4)) == [], path.name
+
+
+def test_execute_writes_atomically(tmp_path, monkeypatch):
+    path = tmp_path / "nb.ipynb"
+    nb = small_copy()
+    nbformat.write(nb, path)
+    before = path.read_bytes()
+
+    def broken_write(nb, f):
+        f.write('{"cells": [')  # half a notebook, then the "kill"
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(execute.nbformat, "write", broken_write)
+    with pytest.raises(KeyboardInterrupt):
+        execute.write_atomically(nb, path)
+    assert path.read_bytes() == before  # the old notebook is whole
+    assert [p.name for p in tmp_path.iterdir()] == ["nb.ipynb"]  # no temp file left
+    monkeypatch.undo()
+    nb.cells = nb.cells[:1]
+    execute.write_atomically(nb, path)
+    assert len(nbformat.read(path, as_version=4).cells) == 1
+    assert [p.name for p in tmp_path.iterdir()] == ["nb.ipynb"]
