@@ -7,6 +7,7 @@ computed incrementally after each episode, or with a constant step ``alpha``
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from collections.abc import Callable
 
 import numpy as np
@@ -40,9 +41,10 @@ def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
         _checks.stochastic_rows("policy", pi, lambda i: f"state {i[0]}")
         cumulative = np.cumsum(pi, axis=1)
         cumulative /= cumulative[:, -1:]
+        rows = cumulative.tolist()  # bisect on lists: searchsorted(side="right")
 
         def act(s):
-            return int(np.searchsorted(cumulative[s], rng.random(), side="right"))
+            return bisect_right(rows[s], rng.random())
 
     if np.ndim(V0) == 0:
         V = np.full(n_states, float(_checks.real_array("V0", V0)))

@@ -42,7 +42,8 @@ def td0_prediction(
     if alpha is None:
         raise TypeError("alpha must be a real number in (0, 1], got None")
     max_steps = check_max_steps(max_steps)
-    act, V = _prepare(env, policy, V0, seed)
+    act, V0 = _prepare(env, policy, V0, seed)
+    V = V0.tolist()  # Python floats: the same arithmetic, less overhead per step
     H = np.empty((episodes, len(V)))
     cut = 0
     for i in range(episodes):
@@ -59,4 +60,4 @@ def td0_prediction(
         cut += truncated and steps == max_steps
         H[i] = V
     warn_truncated("td0_prediction", cut, episodes, max_steps)
-    return H if history else V
+    return H if history else np.array(V)
