@@ -242,14 +242,3 @@ def test_a_greedy_agent_stuck_against_a_wall_is_cut_by_the_time_limit():
     agent = A.QLearningAgent(0.99, 0.95, n_actions=4, epsilon=0.0, initial_value=-5.0)
     frame = rl.run_episodes(agent, maze, 3, seed=0)
     assert (frame["steps"] == 200).all() and frame["truncated"].all()
-
-
-# -- the fast path: the same random stream as the textbook code ------------------------
-def test_the_run_loop_does_not_build_a_transition_per_step(monkeypatch):
-    made = []
-    monkeypatch.setattr(Transition, "_make", lambda t: made.append(t) or t)
-    env = gym.make("rlnotes/RandomWalk-v0")
-    rl.run_episodes(Scripted(RIGHT), env, 2)
-    assert made == []
-    list(rollout(env, lambda s: RIGHT))  # rollout still yields Transitions
-    assert len(made) == 3

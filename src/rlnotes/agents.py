@@ -109,8 +109,7 @@ class QTable(dict):
 
     def peek(self, s) -> np.ndarray:
         """``Q[s]`` without adding ``s`` (a read-only default row if it is unseen)."""
-        row = dict.get(self, state_key(s))
-        return self._default if row is None else row
+        return self.get(state_key(s), self._default)
 
     # ``row``: ``Q[s]`` for a key that is already a :func:`state_key` (the agents'
     # hot path; creates the entry like ``Q[s]``).

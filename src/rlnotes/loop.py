@@ -67,21 +67,15 @@ def rollout(
     action is chosen. ``max_steps`` truncates the episode (like a ``TimeLimit``);
     ``seed`` is passed to ``env.reset``.
     """
-    return map(Transition._make, _steps(env, act, seed, max_steps))
-
-
-def _steps(env, act: Callable, seed, max_steps) -> Iterator[tuple]:
-    """:func:`rollout`'s loop, yielding plain tuples (the run loop's fast path)."""
     s, _ = env.reset(seed=seed)
-    limit = -1 if max_steps is None else max_steps
     steps = 0
     while True:
         a = act(s)
         s1, r, terminated, truncated, _ = env.step(a)
         steps += 1
         terminated = bool(terminated)
-        truncated = (bool(truncated) or steps == limit) and not terminated
-        yield s, a, float(r), s1, terminated, truncated
+        truncated = bool(truncated) or (max_steps is not None and steps >= max_steps)
+        yield Transition(s, a, float(r), s1, terminated, truncated and not terminated)
         if terminated or truncated:
             return
         s = s1
@@ -149,8 +143,8 @@ def run_episodes(
     for i in range(episodes):
         steps, G = 0, 0.0
         # the last step's flags are read after the loop
-        for s, a, r, s1, terminated, truncated in _steps(  # noqa: B007
-            env, agent.predict, seed if i == 0 else None, max_steps
+        for s, a, r, s1, terminated, truncated in rollout(  # noqa: B007
+            env, agent.predict, seed=seed if i == 0 else None, max_steps=max_steps
         ):
             if update is not None:
                 update(s, a, r, s1, terminated)

@@ -13,7 +13,7 @@ from collections.abc import Callable
 import numpy as np
 
 from . import _checks
-from .loop import MAX_STEPS, _steps, check_max_steps, warn_truncated
+from .loop import MAX_STEPS, check_max_steps, rollout, warn_truncated
 from .returns import returns
 
 
@@ -115,7 +115,9 @@ def mc_prediction(
     H = np.empty((episodes, len(V)))
     cut = 0
     for i in range(episodes):
-        episode = list(_steps(env, act, seed if i == 0 else None, max_steps))
+        episode = list(
+            rollout(env, act, seed=seed if i == 0 else None, max_steps=max_steps)
+        )
         *_, s1, terminated, truncated = episode[-1]
         cut += truncated and len(episode) == max_steps
         if terminated:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .loop import MAX_STEPS, _steps, check_max_steps, warn_truncated
+from .loop import MAX_STEPS, check_max_steps, rollout, warn_truncated
 from .mc import _check, _prepare
 
 
@@ -49,8 +49,8 @@ def td0_prediction(
     for i in range(episodes):
         steps = 0
         # the last step's ``truncated`` is read after the loop
-        for s, _, r, s1, terminated, truncated in _steps(  # noqa: B007
-            env, act, seed if i == 0 else None, max_steps
+        for s, _, r, s1, terminated, truncated in rollout(  # noqa: B007
+            env, act, seed=seed if i == 0 else None, max_steps=max_steps
         ):
             s, s1 = int(s), int(s1)
             if terminated:
