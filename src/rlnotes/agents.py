@@ -232,7 +232,7 @@ class TabularAgent:
 
     def _choose(self, s) -> int:
         """An epsilon-greedy action in ``s`` (the only place actions are drawn)."""
-        if self.rng.random() < self._epsilon:
+        if self.rng.random() < self.epsilon:
             return int(self.rng.integers(self.n_actions))
         return self._argmax(self.Q.peek(s))
 
@@ -259,11 +259,9 @@ class TabularAgent:
     def predict(self, s) -> int:
         """The action to take in state ``s`` (epsilon-greedy in ``Q``)."""
         s = state_key(s)
-        pending = self._pending
-        if pending is not None:
-            self._pending = None
-            if pending[0] == s:
-                return pending[1]
+        pending, self._pending = self._pending, None
+        if pending is not None and pending[0] == s:
+            return pending[1]
         return self._choose(s)
 
     # -- learning -------------------------------------------------------------------
@@ -355,7 +353,7 @@ class DoubleQLearningAgent(TabularAgent):
         A, B = (self.QA, self.QB) if self.rng.random() < 0.5 else (self.QB, self.QA)
         target = r if t else r + self.discount * B.peek(s1)[self._argmax(A.peek(s1))]
         self._move(A, s, a, target, self.lr)
-        self.Q.row(s)[a] = (self.QA.row(s)[a] + self.QB.row(s)[a]) / 2
+        self.Q[s][a] = (self.QA[s][a] + self.QB[s][a]) / 2
 
 
 class SarsaLambdaAgent(TabularAgent):
