@@ -109,7 +109,13 @@ class QTable(dict):
 
     def peek(self, s) -> np.ndarray:
         """``Q[s]`` without adding ``s`` (a read-only default row if it is unseen)."""
-        return self.get(state_key(s), self._default)
+        try:
+            row = self.get(s)  # a stored key, or one equal to it (np.int64(3) == 3)
+        except TypeError:  # unhashable, e.g. an array: state_key converts it
+            row = None
+        if row is None:
+            row = self.get(state_key(s), self._default)
+        return row
 
     # ``row``: ``Q[s]`` for a key that is already a :func:`state_key` (the agents'
     # hot path; creates the entry like ``Q[s]``).
