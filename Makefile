@@ -11,7 +11,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
 NOTEBOOKS := $(sort $(wildcard book/*.ipynb))
-LINT_PATHS := src tests book scripts
+LINT_PATHS := src tests book scripts benchmarks
 BUILD := _build
 
 # Determinism for everything that runs notebook code (make execute, nbval):
