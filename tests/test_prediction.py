@@ -136,6 +136,7 @@ def example_6_2():
     return curves
 
 
+@pytest.mark.timeout(600)  # its fixture runs 1000s of episodes (10 s idle)
 def test_td_beats_mc_on_the_random_walk(example_6_2):
     td = {a: c for (m, a), c in example_6_2.items() if m == "TD"}
     mc = {a: c for (m, a), c in example_6_2.items() if m == "MC"}
@@ -148,6 +149,7 @@ def test_td_beats_mc_on_the_random_walk(example_6_2):
     assert all(0.07 < c[-1] < 0.12 for c in mc.values())
 
 
+@pytest.mark.timeout(600)  # its fixture runs 1000s of episodes (10 s idle)
 def test_errors_start_at_v0s_rms(example_6_2):
     v0_rms = np.sqrt(np.mean((0.5 - TRUE) ** 2))  # 0.2357
     for curve in example_6_2.values():
