@@ -38,7 +38,7 @@ EXECUTE_CMD = $(BIN)/jupyter nbconvert --to notebook --execute --inplace \
 	--ExecutePreprocessor.record_timing=False
 
 .PHONY: venv env web-assets book html slides slides-pdf test lint unit nbval \
-	book-strict browser execute clean distclean lock
+	book-strict browser execute clean distclean lock book-pdf lab
 
 ## Environment ---------------------------------------------------------------
 
@@ -76,7 +76,7 @@ lock:
 
 ## Build ---------------------------------------------------------------------
 
-book: html slides slides-pdf
+book: html book-pdf slides slides-pdf
 
 html: $(STAMP) $(NODE_STAMP)
 	$(BIN)/jupyter-book build . $(JB_FLAGS)
@@ -85,6 +85,14 @@ html: $(STAMP) $(NODE_STAMP)
 slides: $(STAMP) $(NODE_STAMP)
 	$(SLIDES_CMD)
 	@echo "slides: $(BUILD)/html/slides/"
+
+# The whole book as one PDF (_build/html/rlnotes-book.pdf, linked from the
+# index page): headless Chromium prints the built pages in _toc.yml order with
+# the book's print style, no TeX. Skips with a message without
+# /usr/bin/chromium (fails if RLNOTES_REQUIRE_BROWSER=1). The notebooks zip
+# (_build/html/rlnotes-notebooks.zip) is written by every book build.
+book-pdf: html
+	$(BIN)/python scripts/book_pdf.py
 
 # PDF handouts: headless Chromium prints each deck's ?print-pdf view. Without
 # /usr/bin/chromium this says so and skips (fails if RLNOTES_REQUIRE_BROWSER=1).
@@ -117,6 +125,15 @@ book-strict: $(STAMP) $(NODE_STAMP)
 # $(BUILD)/screenshots/.
 browser: $(STAMP)
 	$(BIN)/pytest tests/browser
+
+## Presenting live ----------------------------------------------------------
+
+# JupyterLab from the venv on book/, with RISE (jupyterlab-rise): present a
+# notebook as slides and run cells mid-slide. Offline (no news feed, no
+# update check). Options: make lab LAB_FLAGS="--no-browser --port 8899".
+LAB_FLAGS ?=
+lab: $(STAMP)
+	$(BIN)/python scripts/lab.py $(LAB_FLAGS)
 
 ## Maintenance ---------------------------------------------------------------
 

@@ -38,15 +38,27 @@ parse:
 bibtex_bibfiles:
   - references.bib
 
+# The one place for the repository URL: the repository and issue buttons,
+# the Colab and Binder launch buttons and the notebook links derive from it.
+# (The clone has no GitHub remote yet: rlnotes/rlnotes is a placeholder.)
+repository:
+  url: https://github.com/rlnotes/rlnotes
+  path_to_book: ""
+  branch: main
+
 html:
-  use_repository_button: false
-  use_issues_button: false
+  favicon: scripts/book_assets/favicon.svg
+  use_repository_button: true
+  use_issues_button: true
   use_edit_page_button: false
   home_page_in_navbar: true
 
+# Launch buttons are plain links to the online services: nothing is fetched
+# until a reader clicks one (the book itself stays offline).
 launch_buttons:
   notebook_interface: classic
-  binderhub_url: ""
+  binderhub_url: https://mybinder.org
+  colab_url: https://colab.research.google.com
   thebe: false
 
 sphinx:
@@ -60,6 +72,21 @@ sphinx:
     # MathJax 3 from _static (pinned in package-lock.json, copied by
     # scripts/web_assets.py), not from a CDN.
     mathjax_path: mathjax/tex-mml-chtml.js
+    # Contract 1: chapters numbered by their file prefix (00 -> 0, see
+    # scripts/sphinx_offline.py), and equations, figures, tables, exercises and
+    # proofs numbered per chapter: (5.3), Figure 5.1, Exercise 5.2.
+    numfig: true
+    math_numfig: true
+    numfig_secnum_depth: 1
+    math_eqref_format: "({number})"
+    numfig_format:
+      figure: "Figure %s"
+      table: "Table %s"
+      code-block: "Listing %s"
+      section: "Section %s"
+    # No general index: the book has no index entries, so genindex.html
+    # would be an empty page.
+    html_use_index: false
     bibtex_reference_style: author_year
     # One place for the book's LaTeX macros (used by notebooks and pages).
     mathjax3_config:

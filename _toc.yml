@@ -2,6 +2,11 @@
 # without file extension.
 format: jb-book
 root: book/index
+# Chapters and their sections are numbered (chapter 5, section 5.2); the
+# chapter number is the file prefix (scripts/sphinx_offline.py), and pages
+# without one (references) stay unnumbered.
+options:
+  numbered: 2
 chapters:
   - file: book/00_introduction
   - file: book/01_markov_processes

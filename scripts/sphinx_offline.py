@@ -9,8 +9,6 @@
   and sphinx-thebe's assets, added twice by Jupyter Book (a redeclared
   ``const``), are dropped
   when thebe is off (live code needs a remote kernel anyway).
-- From ``file://`` the search page lists results without the text snippets
-  (fetching a page is refused there and logs errors); served, it shows them.
 - Every chapter that is a notebook gets links to its slide deck and PDF
   handout (built by ``scripts/slides.py`` into ``slides/``) under its title.
 
@@ -19,17 +17,92 @@ Loaded through ``sphinx.local_extensions`` in ``_config.yml``.
 
 from __future__ import annotations
 
+import html
+import json
 import posixpath
+import re
 import sys
 from pathlib import Path
 
+from docutils import nodes
+from sphinx.environment.collectors.toctree import TocTreeCollector
 from sphinx.errors import ConfigError, ExtensionError
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import notebooks_zip  # noqa: E402
 import web_assets  # noqa: E402
 
 SLIDES_SUBDIR = "slides"
+HERE = Path(__file__).resolve().parent
+#: Style sheet, scripts and favicon of the book (added to html_static_path).
+ASSETS = HERE / "book_assets"
+#: Template overrides (e.g. the search field's accessible name).
+TEMPLATES = HERE / "book_templates"
+#: Text of every page for the search previews, written next to the search page.
+SEARCH_TEXT_JS = "rlnotes-search-text.js"
+_CHAPTER_FILE = re.compile(r"(\d{2})_")
+
+
+def chapter_number(docname: str) -> int | None:
+    """Chapter number of a page by contract 1: its file's two-digit prefix.
+
+    ``book/05_dynamic_programming`` is chapter 5, ``book/00_introduction``
+    chapter 0; a page without the prefix (index, references) has none.
+    """
+    if not isinstance(docname, str):
+        raise TypeError(f"docname must be a str, not {type(docname).__name__}")
+    match = _CHAPTER_FILE.match(posixpath.basename(docname))
+    return int(match.group(1)) if match else None
+
+
+def _renumber(number, chapters: dict[int, int | None]):
+    """``number`` (a tuple or list from Sphinx) with its chapter replaced."""
+    if not number:
+        return number
+    chapter = chapters.get(number[0], number[0])
+    if chapter is None:
+        return None
+    return type(number)([chapter, *number[1:]])
+
+
+def _number_chapters_by_file(app, env) -> list[str]:
+    """Give chapters the numbers of their files, then renumber the figures.
+
+    Runs on ``env-get-updated`` after Sphinx's toctree collector (priority
+    500), which numbered the chapters 1, 2, ... in toctree order: each
+    top-level number is replaced by the chapter's file prefix (or dropped for
+    a page without one), in ``env.toc_secnumbers`` and in the ``secnumber``
+    of the toc and title nodes that the sidebar and headings print. Figure,
+    table, equation, exercise and proof numbers are derived from the section
+    numbers, so they are assigned again afterwards.
+    """
+    chapters: dict[int, int | None] = {}
+    for docname, secnums in env.toc_secnumbers.items():
+        own = secnums.get("")
+        if own and len(own) == 1:
+            chapters[own[0]] = chapter_number(docname)
+    if not chapters:
+        return []
+    changed = []
+    for docname in list(env.toc_secnumbers):
+        secnums = env.toc_secnumbers[docname]
+        own = secnums.get("")
+        if own and chapters.get(own[0], own[0]) is None:
+            del env.toc_secnumbers[docname]  # e.g. references: not numbered
+        else:
+            # (anchors past the toctree's depth have () or None: kept as is)
+            env.toc_secnumbers[docname] = {
+                a: _renumber(n, chapters) for a, n in secnums.items()
+            }
+        for ref in env.tocs[docname].findall(nodes.reference):
+            if ref.get("secnumber"):
+                ref["secnumber"] = _renumber(ref["secnumber"], chapters)
+        title = env.titles.get(docname)
+        if title is not None and title.get("secnumber"):
+            title["secnumber"] = _renumber(title["secnumber"], chapters)
+        changed.append(docname)
+    return changed + TocTreeCollector().assign_figure_numbers(env)
 
 
 def _check_config(app, config) -> None:
@@ -43,6 +116,8 @@ def _check_config(app, config) -> None:
     # with widget outputs; the book has none, so load nothing.
     if hasattr(config, "nb_ipywidgets_js"):
         config.nb_ipywidgets_js = {}
+    config.html_static_path = [*config.html_static_path, str(ASSETS)]
+    config.templates_path = [str(TEMPLATES), *config.templates_path]
 
 
 def _remote(files) -> list[str]:
@@ -95,20 +170,67 @@ def _page_context(app, pagename, templatename, context, doctree) -> None:
     context["body"] = body[:at] + links + body[at:]
 
 
-def _vendor(app, exception) -> None:
-    if exception is None and app.builder.format == "html":
-        web_assets.vendor_mathjax(Path(app.outdir) / "_static")
+def _search_page(app, pagename, templatename, context, doctree) -> None:
+    """The search page ships the text of every page (see ``_search_text``)."""
+    if pagename == "search":
+        app.add_js_file(SEARCH_TEXT_JS, defer="defer", priority=800)
+        app.add_js_file("rlnotes-search.js", defer="defer", priority=810)
 
 
-FILE_SEARCH_JS = (
-    'if (location.protocol === "file:" && typeof DOCUMENTATION_OPTIONS !== "undefined")'
-    " { DOCUMENTATION_OPTIONS.SHOW_SEARCH_SUMMARY = false; }"
-)
+#: Nodes whose text is not prose: code, cell outputs, raw HTML, comments.
+_SKIP_NODES = (nodes.literal_block, nodes.raw, nodes.comment, nodes.system_message)
+_SKIP_ELEMENTS = {"cell_code_source", "cell_code_output"}
+
+
+def _prose(node) -> str:
+    """The readable text under ``node`` as HTML: sections kept, math as TeX.
+
+    Math is kept as ``\\(...\\)`` (display math too) so that the search page
+    can typeset it in the preview, as MathJax does on the page itself.
+    """
+    if isinstance(node, nodes.Text):
+        return html.escape(str(node), quote=False)
+    if isinstance(node, _SKIP_NODES) or node.get("nb_element") in _SKIP_ELEMENTS:
+        return ""
+    if isinstance(node, nodes.math | nodes.math_block):
+        tex = " ".join(node.astext().split())
+        return html.escape(f" \\({tex}\\) ", quote=False)
+    inner = "".join(_prose(child) for child in node.children)
+    if isinstance(node, nodes.section) and node["ids"]:
+        return f'<section id="{html.escape(node["ids"][0])}">{inner}</section>'
+    if isinstance(node, nodes.TextElement):
+        return inner + " "
+    return inner
+
+
+def _search_text(app) -> dict[str, str]:
+    """Per page, the prose the search previews quote (``{docname: html}``)."""
+    env = app.env
+    return {
+        docname: _prose(env.get_doctree(docname)) for docname in sorted(env.found_docs)
+    }
+
+
+def _finish(app, exception) -> None:
+    if exception is not None or app.builder.format != "html":
+        return
+    outdir = Path(app.outdir)
+    web_assets.vendor_mathjax(outdir / "_static")
+    text = json.dumps(_search_text(app), ensure_ascii=False, sort_keys=True)
+    (outdir / "_static" / SEARCH_TEXT_JS).write_text(
+        f"window.RLNOTES_SEARCH_TEXT = {text};\n", encoding="utf-8"
+    )
+    notebooks_zip.write_zip(Path(app.srcdir), outdir / notebooks_zip.ZIP_NAME)
 
 
 def setup(app):
-    app.add_js_file(None, body=FILE_SEARCH_JS, priority=210)
     app.connect("config-inited", _check_config)
+    # after the toctree collector (500) has numbered the toctree
+    app.connect("env-get-updated", _number_chapters_by_file, priority=900)
+    # MathJax on every page, so the search previews can typeset their math
+    app.set_html_assets_policy("always")
+    app.add_css_file("rlnotes.css", priority=900)
     app.connect("html-page-context", _page_context)
-    app.connect("build-finished", _vendor)
+    app.connect("html-page-context", _search_page)
+    app.connect("build-finished", _finish)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}

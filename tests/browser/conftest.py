@@ -82,32 +82,60 @@ def server():
     httpd.server_close()
 
 
+def open_visit(
+    chrome,
+    base_url: str,
+    relpath: str,
+    scheme: str = "http",
+    query: str = "",
+    viewport: dict | None = None,
+):
+    """Open ``relpath`` of the book with the network cut off.
+
+    Returns ``(visit, context)``; the caller closes the context. Requests that
+    would leave the machine are aborted and listed in ``visit.blocked``;
+    console errors, page errors and HTTP errors (e.g. a favicon 404) are
+    listed in ``visit.errors``.
+    """
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme must be one of {SCHEMES}, not {scheme!r}")
+    context = chrome.new_context(viewport=viewport or VIEWPORT)
+    log = browser.block_network(context)
+    visit = Visit(page=None, blocked=log.blocked)
+
+    def on_console(msg):
+        if msg.type == "error":
+            visit.errors.append(f"console: {msg.text}")
+
+    def on_response(response):
+        if response.status >= 400:
+            visit.errors.append(f"HTTP {response.status}: {response.url}")
+
+    context.on("console", on_console)
+    context.on("weberror", lambda e: visit.errors.append(f"page: {e.error}"))
+    context.on("response", on_response)
+    page = context.new_page()
+    base = base_url if scheme == "http" else HTML.resolve().as_uri() + "/"
+    # Tests that need every resource wait for "load" themselves.
+    page.goto(base + relpath + query, wait_until="domcontentloaded")
+    redirect = _redirect_target(relpath)
+    if redirect:
+        page.wait_for_url(f"**/{redirect}")
+        page.wait_for_load_state("load")
+    visit.page = page
+    return visit, context
+
+
 @pytest.fixture
 def open_page(chromium, server):
     """Open ``relpath`` of the book over ``scheme`` ("http" or "file")."""
     contexts = []
 
-    def _open(relpath: str, scheme: str = "http", query: str = "") -> Visit:
-        context = chromium.new_context(viewport=VIEWPORT)
+    def _open(
+        relpath: str, scheme: str = "http", query: str = "", viewport=None
+    ) -> Visit:
+        visit, context = open_visit(chromium, server, relpath, scheme, query, viewport)
         contexts.append(context)
-        log = browser.block_network(context)
-        visit = Visit(page=None, blocked=log.blocked)
-
-        def on_console(msg):
-            if msg.type == "error":
-                visit.errors.append(f"console: {msg.text}")
-
-        context.on("console", on_console)
-        context.on("weberror", lambda e: visit.errors.append(f"page: {e.error}"))
-        page = context.new_page()
-        base = server if scheme == "http" else HTML.resolve().as_uri() + "/"
-        # Tests that need every resource wait for "load" themselves.
-        page.goto(base + relpath + query, wait_until="domcontentloaded")
-        redirect = _redirect_target(relpath)
-        if redirect:
-            page.wait_for_url(f"**/{redirect}")
-            page.wait_for_load_state("load")
-        visit.page = page
         return visit
 
     yield _open

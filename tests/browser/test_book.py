@@ -1,15 +1,179 @@
-"""The built book in Chromium, offline: every page of _toc.yml and more."""
+"""The built book in Chromium, offline: every page of _toc.yml and more.
+
+Each page is opened once per scheme (http and file) and everything is
+measured on that one load (``report``): at 1366x768 and, on the same page
+resized, at a 390 px phone width. The tests then judge the reports, so a
+failure names the page and what is wrong on it.
+"""
 
 from __future__ import annotations
 
+import json
 import posixpath
+import re
+import sys
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
 
+import nbformat
 import pytest
-from checks import MATH_COUNTS_JS, RAW_TEX_JS, WAIT_FOR_MATH
-from conftest import HTML, SCHEMES, SCREENSHOTS, toc_decks, toc_pages
+import yaml
+from checks import (
+    FIGURES_JS,
+    MATH_COUNTS_JS,
+    PAGE_FIT_JS,
+    RAW_TEX_JS,
+    WAIT_FOR_MATH,
+    axe_violations,
+    is_file_path,
+    label_numbers,
+)
+from conftest import HTML, ROOT, SCHEMES, SCREENSHOTS, open_visit, toc_decks, toc_pages
 
-PAGES = [*toc_pages(), "index.html", "search.html", "genindex.html"]
+sys.path.insert(0, str(ROOT / "scripts"))
+
+import book_pdf  # noqa: E402
+import notebooks_zip  # noqa: E402
+from sphinx_offline import chapter_number  # noqa: E402
+
+PAGES = [*toc_pages(), "index.html", "search.html"]
 CHAPTERS = [f"{deck.docname}.html" for deck in toc_decks()]
+DECKS = {f"{deck.docname}.html": deck for deck in toc_decks()}
+DESKTOP = {"width": 1366, "height": 768}
+PHONE = {"width": 390, "height": 844}
+TOLERANCE = 1  # px
+
+#: Figures without ``mystnb`` metadata (contract 2) are counted and printed;
+#: True makes every figure without a numbered caption and a real alt text fail.
+#: Figures WITH metadata must always render numbered, captioned and with alt.
+STRICT_FIGURES = False
+#: Display equations wider than the column at 1366 px scroll inside their box
+#: (never clipped, never under their number). True fails any that needs to
+#: scroll at 1366 px (the chapters break long ones with aligned/split).
+STRICT_EQUATION_FIT = False
+
+CONFIG = yaml.safe_load((ROOT / "_config.yml").read_text(encoding="utf-8"))
+REPOSITORY = CONFIG["repository"]["url"].rstrip("/")
+
+SIDEBAR_HREFS_JS = """() => [...document.querySelectorAll(
+  "nav.bd-docs-nav a.reference.internal")].map((a) => a.getAttribute("href"))"""
+
+PAGE_FACTS_JS = """() => {
+  const visible = (el) => {
+    const r = el.getBoundingClientRect(), s = getComputedStyle(el);
+    return r.width > 0 && r.height > 0 && s.visibility !== "hidden";
+  };
+  const article = document.querySelector("article.bd-article");
+  const search = [...document.querySelectorAll(
+    ".search-button-field, button.search-button, form.bd-search, input[type=search]")]
+    .filter((el) => !(article && article.contains(el)) && !el.closest("dialog"))
+    .filter(visible);
+  const icon = document.querySelector("link[rel~='icon']");
+  return {
+    links: [...document.querySelectorAll("a[href]")].map((a) => a.getAttribute("href")),
+    search: search.map((el) => el.className || el.tagName),
+    favicon: icon ? icon.getAttribute("href") : null,
+    h1: (document.querySelector("article h1") || {}).textContent || "",
+    cells: document.querySelectorAll("div.cell_input").length,
+    without_copy: [...document.querySelectorAll("div.cell_input")]
+      .filter((c) => !c.querySelector("button.copybtn")).length,
+    deck: (document.querySelector("article a.rlnotes-deck-link") || {}).href ?
+      document.querySelector("article a.rlnotes-deck-link").getAttribute("href") : null,
+    handout: (document.querySelector("article a.rlnotes-pdf-link") || {}).href ?
+      document.querySelector("article a.rlnotes-pdf-link").getAttribute("href") : null,
+  };
+}"""
+
+
+@dataclass
+class Report:
+    """Everything measured on one page load."""
+
+    page: str
+    scheme: str
+    blocked: list[str]
+    errors: list[str]
+    math: dict = field(default_factory=dict)
+    raw_tex: list[str] = field(default_factory=list)
+    facts: dict = field(default_factory=dict)
+    sidebar: list[str] = field(default_factory=list)
+    figures: list[dict] = field(default_factory=list)
+    desktop: dict = field(default_factory=dict)
+    phone: dict = field(default_factory=dict)
+    axe: list[dict] = field(default_factory=list)
+
+
+def _screenshot(page, name: str, selector: str | None = None) -> None:
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    if selector:
+        target = page.locator(selector).first
+        if target.count() == 0:
+            return
+        target.scroll_into_view_if_needed()
+        page.evaluate("window.scrollBy(0, -120)")
+    page.screenshot(path=str(SCREENSHOTS / name))
+
+
+def _measure(chrome, server, page_name: str, scheme: str) -> Report:
+    visit, context = open_visit(chrome, server, page_name, scheme, viewport=DESKTOP)
+    try:
+        page = visit.page
+        page.wait_for_load_state("load")
+        page.evaluate(WAIT_FOR_MATH)
+        page.evaluate("document.fonts.ready.then(() => true)")
+        report = Report(page_name, scheme, visit.blocked, visit.errors)
+        report.math = page.evaluate(MATH_COUNTS_JS)
+        report.raw_tex = page.evaluate(RAW_TEX_JS, "main")
+        report.facts = page.evaluate(PAGE_FACTS_JS)
+        if scheme == "file":
+            return report
+        report.sidebar = page.evaluate(SIDEBAR_HREFS_JS)
+        report.figures = page.evaluate(FIGURES_JS)
+        report.desktop = page.evaluate(PAGE_FIT_JS, TOLERANCE)
+        report.axe = axe_violations(page)
+        stem = posixpath.basename(page_name).removesuffix(".html")
+        if page_name in CHAPTERS:
+            _screenshot(page, f"book-{stem}-1366.png", "div.math mjx-container")
+        if "07_" in stem:
+            _screenshot(
+                page, "book-07-qlearning-1366.png", "#equation-eq-07-q-learning"
+            )
+        captioned = page.locator("article figure:has(figcaption):has(img)")
+        caption_shot = SCREENSHOTS / "book-figure-caption.png"
+        if captioned.count() and not caption_shot.exists():
+            captioned.first.scroll_into_view_if_needed()
+            captioned.first.screenshot(path=str(caption_shot))
+        backup = page.locator("article figure[id*='backup']:has(img)")
+        if backup.count():
+            backup.first.scroll_into_view_if_needed()
+            backup.first.screenshot(path=str(SCREENSHOTS / "book-backup-diagram.png"))
+        page.set_viewport_size(PHONE)
+        page.evaluate(
+            "new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))"
+        )
+        report.phone = page.evaluate(PAGE_FIT_JS, TOLERANCE)
+        if page_name in CHAPTERS:
+            _screenshot(page, f"book-{stem}-390.png", "div.math mjx-container")
+        if "07_" in stem:
+            _screenshot(page, "book-07-qlearning-390.png", "#equation-eq-07-q-learning")
+        return report
+    finally:
+        context.close()
+
+
+@pytest.fixture(scope="session")
+def report(chromium, server):
+    """``report(page, scheme)``: the page's Report, measured on first use."""
+    cache: dict[tuple[str, str], Report] = {}
+
+    def get(page_name: str, scheme: str = "http") -> Report:
+        key = (page_name, scheme)
+        if key not in cache:
+            cache[key] = _measure(chromium, server, page_name, scheme)
+        return cache[key]
+
+    return get
 
 
 def _resolve(page: str, href: str) -> str:
@@ -19,37 +183,35 @@ def _resolve(page: str, href: str) -> str:
     )
 
 
+def _lines(items) -> str:
+    return "\n".join(f"  {item}" for item in items)
+
+
+# ---- Offline, no errors, math typeset (both schemes) ----------------------
+
+
 @pytest.mark.parametrize("scheme", SCHEMES)
 @pytest.mark.parametrize("page", PAGES)
-def test_page_is_self_sufficient(open_page, page, scheme):
-    visit = open_page(page, scheme)
-    visit.page.wait_for_load_state("load")
-    visit.page.evaluate(WAIT_FOR_MATH)
-    assert visit.blocked == [], f"{page} tried to reach the network"
-    assert visit.errors == [], f"{page} logged errors"
-    counts = visit.page.evaluate(MATH_COUNTS_JS)
-    assert counts["typeset"] >= counts["math"], f"{page}: math left untypeset"
-    assert visit.page.evaluate(RAW_TEX_JS, "main") == [], f"{page}: raw TeX visible"
+def test_page_is_self_sufficient(report, page, scheme):
+    r = report(page, scheme)
+    assert r.blocked == [], f"{page} tried to reach the network"
+    assert r.errors == [], f"{page} logged errors"
+    assert r.math["typeset"] >= r.math["math"], f"{page}: math left untypeset"
+    assert r.raw_tex == [], f"{page}: raw TeX visible"
 
 
-def test_chapters_have_equations_typeset(open_page):
-    typeset = {}
-    for page in CHAPTERS:
-        visit = open_page(page)
-        assert visit.page.evaluate(WAIT_FOR_MATH), f"{page} loads no MathJax"
-        typeset[page] = visit.page.evaluate(MATH_COUNTS_JS)["typeset"]
+def test_chapters_have_equations_typeset(report):
+    typeset = {page: report(page).math["typeset"] for page in CHAPTERS}
     assert all(n > 0 for n in typeset.values()), typeset
 
 
+# ---- Navigation, search, reader features -----------------------------------
+
+
 @pytest.mark.parametrize("page", toc_pages())
-def test_sidebar_lists_chapters_in_toc_order(open_page, page):
-    visit = open_page(page)
-    hrefs = visit.page.eval_on_selector_all(
-        "nav.bd-docs-nav a.reference.internal",
-        "els => els.map(e => e.getAttribute('href'))",
-    )
+def test_sidebar_lists_chapters_in_toc_order(report, page):
     listed = []
-    for href in hrefs:
+    for href in report(page).sidebar:
         target = _resolve(page, href) if href != "#" else page
         if target in toc_pages() and target not in listed:
             listed.append(target)
@@ -58,62 +220,263 @@ def test_sidebar_lists_chapters_in_toc_order(open_page, page):
     assert listed == expected
 
 
+@pytest.mark.parametrize("page", toc_pages())
+def test_one_search_box_no_empty_index_a_local_favicon(report, page):
+    facts = report(page).facts
+    assert len(facts["search"]) == 1, f"{page}: search boxes shown {facts['search']}"
+    index_links = [
+        h for h in facts["links"] if h.split("#")[0].endswith("genindex.html")
+    ]
+    assert not index_links, f"{page} links to the general index {index_links}"
+    assert facts["favicon"], f"{page} has no favicon link"
+    assert (HTML / _resolve(page, facts["favicon"])).is_file()
+
+
+def test_no_general_index_is_built():
+    assert not (HTML / "genindex.html").exists(), "genindex.html is built (and empty)"
+
+
 @pytest.mark.parametrize("scheme", SCHEMES)
-def test_search_finds_a_chapter_for_bellman(open_page, scheme):
-    visit = open_page("search.html", scheme, "?q=Bellman")
-    visit.page.wait_for_selector("#search-results .search-summary", timeout=15000)
-    hrefs = visit.page.eval_on_selector_all(
-        "#search-results li a", "els => els.map(e => e.getAttribute('href'))"
-    )
-    found = {_resolve("search.html", href) for href in hrefs}
-    assert found & set(CHAPTERS), f"no chapter among the results {sorted(found)}"
-    assert visit.errors == [] and visit.blocked == []
+def test_search_finds_a_chapter_with_typeset_previews(chromium, server, scheme):
+    visit, context = open_visit(chromium, server, "search.html", scheme, "?q=Bellman")
+    try:
+        page = visit.page
+        page.wait_for_selector("#search-results .search-summary", timeout=15000)
+        hrefs = page.eval_on_selector_all(
+            "#search-results li a", "els => els.map(e => e.getAttribute('href'))"
+        )
+        found = {_resolve("search.html", href) for href in hrefs}
+        assert found & set(CHAPTERS), f"no chapter among the results {sorted(found)}"
+        page.wait_for_function(
+            "document.querySelectorAll('#search-results p.context').length > 0"
+            " && !document.querySelector('.rlnotes-math-pending')",
+            timeout=15000,
+        )
+        previews = page.eval_on_selector_all(
+            "#search-results p.context", "els => els.map(e => e.textContent)"
+        )
+        assert len(previews) >= len(found & set(CHAPTERS)), previews
+        assert page.evaluate(RAW_TEX_JS, "#search-results") == []
+        typeset = page.locator("#search-results p.context mjx-container").count()
+        assert typeset > 0, "no preview shows typeset math"
+        assert visit.errors == [] and visit.blocked == []
+    finally:
+        context.close()
 
 
 @pytest.mark.parametrize("page", CHAPTERS)
-def test_code_cells_have_copy_buttons(open_page, page):
-    visit = open_page(page)
-    visit.page.wait_for_load_state("load")  # copybutton.js adds them on load
-    cells = visit.page.locator("div.cell_input")
-    assert cells.count() > 0, f"{page} has no code cells"
-    without = visit.page.evaluate(
-        "() => [...document.querySelectorAll('div.cell_input')]"
-        ".filter(c => !c.querySelector('button.copybtn')).length"
-    )
-    assert without == 0
+def test_code_cells_have_copy_buttons(report, page):
+    facts = report(page).facts
+    assert facts["cells"] > 0, f"{page} has no code cells"
+    assert facts["without_copy"] == 0
 
 
-def test_a_figure_svg_is_visible(open_page):
-    shown = []
+@pytest.mark.parametrize("page", CHAPTERS)
+def test_chapter_links_to_its_deck_and_handout(report, page):
+    facts = report(page).facts
+    for key in ("deck", "handout"):
+        assert facts[key], f"{page} has no {key} link"
+        assert (HTML / _resolve(page, facts[key])).is_file(), f"{page}: {facts[key]}"
+
+
+@pytest.mark.parametrize("page", CHAPTERS)
+def test_launch_and_repository_buttons_from_one_url(report, page):
+    links = report(page).facts["links"]
+    notebook = f"{DECKS[page].docname}.ipynb"
+    repo = REPOSITORY.removeprefix("https://github.com/")
+    expected = {
+        "repository": REPOSITORY,
+        "issues": f"{REPOSITORY}/issues/new?title=Issue%20on%20page%20",
+        "colab": f"https://colab.research.google.com/github/{repo}/blob/main/{notebook}",
+        "binder": f"https://mybinder.org/v2/gh/{repo}/main?urlpath=tree/{notebook}",
+    }
+    for name, url in expected.items():
+        assert any(h.startswith(url) for h in links), f"{page}: no {name} link {url}"
+    external = [h for h in links if re.match(r"https?://", h)]
+    other = [h for h in external if not h.startswith(tuple(expected.values()))]
+    assert all("rlnotes" not in h or h.startswith(REPOSITORY) for h in other), other
+
+
+def test_index_links_to_the_downloads(report):
+    links = report("index.html").facts["links"]
+    page = toc_pages()[0]
+    targets = {_resolve(page, h) for h in links}
+    assert notebooks_zip.ZIP_NAME in targets
+    assert book_pdf.PDF_NAME in targets
+
+
+def test_notebooks_zip_holds_every_chapter_and_is_reproducible(tmp_path):
+    built = HTML / notebooks_zip.ZIP_NAME
+    assert built.is_file(), f"{built} is missing: build the book"
+    again = notebooks_zip.write_zip(ROOT, tmp_path / "again.zip")
+    assert again.read_bytes() == built.read_bytes(), "the zip is not reproducible"
+    names = zipfile.ZipFile(built).namelist()
+    for deck in toc_decks():
+        assert f"{notebooks_zip.FOLDER}/{deck.docname}.ipynb" in names
+    assert f"{notebooks_zip.FOLDER}/src/rlnotes/__init__.py" in names
+
+
+@pytest.mark.usefixtures("chromium")  # the PDF exists only with Chromium
+def test_book_pdf_has_every_page():
+    pdf = HTML / book_pdf.PDF_NAME
+    assert pdf.is_file(), f"{pdf} is missing: run `make book-pdf`"
+    data = pdf.read_bytes()
+    assert data.startswith(b"%PDF")
+    sheets = len(re.findall(rb"/Type\s*/Page\b", data))
+    assert sheets >= 3 * len(CHAPTERS), f"only {sheets} sheets"
+    assert not (HTML / "book" / book_pdf.PRINT_PAGE).exists(), "print page left over"
+
+
+# ---- Numbering (contract 1), read from the built pages ---------------------
+
+
+@pytest.mark.parametrize("page", CHAPTERS)
+def test_numbers_are_per_chapter_from_the_file_prefix(page):
+    chapter = chapter_number(DECKS[page].docname)
+    numbers = label_numbers(HTML / page)
+    assert numbers, f"{page}: nothing numbered"
+    kinds: dict[str, list[int]] = {}
+    for label, (kind, number) in numbers.items():
+        head, _, rest = number.partition(".")
+        assert head == str(chapter), f"{page}: {kind} {label} is {number}"
+        if kind not in {"chapter", "section"}:
+            kinds.setdefault(kind, [])
+            if int(rest) not in kinds[kind]:
+                kinds[kind].append(int(rest))
+    assert numbers.get(next(iter(numbers))).kind == "chapter"
+    for kind, seen in kinds.items():
+        assert seen == list(range(1, len(seen) + 1)), f"{page}: {kind} numbers {seen}"
+    text = (HTML / page).read_text(encoding="utf-8")
+    # every {eq} reference reads the number its equation has
+    for label, shown in re.findall(
+        r'href="[^"]*#equation-([^"]+)"[^>]*>\(([^)]+)\)', text
+    ):
+        target = numbers.get(label) or _numbers_anywhere(label)
+        assert target and target.number == shown, f"{page}: ({shown}) -> {label}"
+
+
+def _numbers_anywhere(label: str):
     for page in CHAPTERS:
-        visit = open_page(page)
-        visit.page.wait_for_load_state("load")
-        images = visit.page.locator("div.cell_output img[src$='.svg']")
-        for i in range(images.count()):
-            image = images.nth(i)
-            image.scroll_into_view_if_needed()
-            loaded = image.evaluate("img => img.complete && img.naturalWidth > 0")
-            assert loaded, f"{page}: figure {i} did not load"
-            box = image.bounding_box()
-            assert box and box["width"] > 50 and box["height"] > 50
-            shown.append(page)
+        found = label_numbers(HTML / page).get(label)
+        if found:
+            return found
+    return None
+
+
+@pytest.mark.parametrize("page", ["index.html", "book/references.html"])
+def test_index_and_references_are_unnumbered(page):
+    path = HTML / page
+    if _redirect(path):
+        path = HTML / toc_pages()[0]
+    numbers = label_numbers(path)
+    assert numbers == {}, f"{page} is numbered: {numbers}"
+
+
+def _redirect(path: Path) -> bool:
+    return 'http-equiv="refresh"' in path.read_text(encoding="utf-8")
+
+
+# ---- Figures (contract 2) -----------------------------------------------
+
+
+def _figure_cells(page: str) -> dict[str, dict]:
+    """``{figure name: mystnb metadata}`` of the chapter's figure cells."""
+    nb = nbformat.read(DECKS[page].notebook, as_version=4)
+    cells = {}
+    for cell in nb.cells:
+        meta = cell.metadata.get("mystnb", {})
+        if "figure" in meta:
+            cells[meta["figure"].get("name", "")] = meta
+    return cells
+
+
+def test_a_figure_svg_is_visible(report):
+    shown = [
+        (page, f)
+        for page in CHAPTERS
+        for f in report(page).figures
+        if f["src"].endswith(".svg") and f["width"] > 50 and f["height"] > 50
+    ]
     assert shown, "no chapter shows an SVG figure"
+    broken = [(p, f["src"]) for page in CHAPTERS for f in report(page).figures
+              if not f["loaded"] for p in [page]]  # fmt: skip
+    assert broken == [], f"figures that did not load: {broken}"
 
 
 @pytest.mark.parametrize("page", CHAPTERS)
-def test_chapter_links_to_its_deck_and_handout(open_page, page):
-    visit = open_page(page)
-    for selector in ("a.rlnotes-deck-link", "a.rlnotes-pdf-link"):
-        href = visit.page.get_attribute(f"article {selector}", "href")
-        assert href, f"{page} has no {selector}"
-        assert (HTML / _resolve(page, href)).is_file(), f"{page}: {href} is missing"
+def test_figures_are_numbered_captioned_and_described(report, page):
+    figures = report(page).figures
+    declared = _figure_cells(page)
+    by_id = {f["figure"]: f for f in figures if f["figure"]}
+    wrong = []
+    for name, meta in declared.items():
+        shown = by_id.get(name)
+        caption = " ".join(meta["figure"].get("caption", "").split())
+        alt = meta.get("image", {}).get("alt", "")
+        if shown is None:
+            wrong.append(f"{name}: not rendered as a figure")
+            continue
+        if not re.fullmatch(r"Figure \d+\.\d+", shown["number"]):
+            wrong.append(f"{name}: number {shown['number']!r}")
+        if caption and caption not in shown["caption"]:
+            wrong.append(f"{name}: caption {shown['caption']!r}")
+        if not alt or shown["alt"] != alt:
+            wrong.append(f"{name}: alt {shown['alt']!r} (metadata {alt!r})")
+    assert not wrong, f"{page}: figures with metadata render wrong:\n{_lines(wrong)}"
+    bare = [f for f in figures if not f["figure"] or is_file_path(f["alt"])]
+    print(f"{page}: {len(figures)} figures, {len(bare)} without caption or alt text")
+    if STRICT_FIGURES:
+        assert not bare, f"{page}: figures without caption/alt:\n{_lines(bare)}"
 
 
-def test_screenshots(open_page):
-    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    for name, page in (("index", "index.html"), ("chapter", CHAPTERS[0])):
-        visit = open_page(page, "file")
-        visit.page.evaluate(WAIT_FOR_MATH)
-        path = SCREENSHOTS / f"{name}.png"
-        visit.page.screenshot(path=str(path))
-        assert path.stat().st_size > 10_000
+# ---- Pages that fit ---------------------------------------------------------
+
+
+@pytest.mark.parametrize("page", toc_pages())
+def test_nothing_wider_than_its_column(report, page):
+    r = report(page)
+    for width, fit in (("1366", r.desktop), ("390", r.phone)):
+        assert fit["page"] <= TOLERANCE, f"{page} scrolls sideways at {width} px"
+        assert not fit["wider"], (
+            f"{page} at {width} px: elements wider than the column:\n"
+            + _lines(fit["wider"][:15])
+        )
+
+
+@pytest.mark.parametrize("page", toc_pages())
+def test_display_equations_fit_or_scroll_with_a_cue(report, page):
+    r = report(page)
+    desktop, phone = r.desktop["equations"], r.phone["equations"]
+    untypeset = [e["id"] for e in desktop if not e["typeset"]]
+    assert not untypeset, f"{page}: equations not typeset {untypeset}"
+    under = [e for e in desktop + phone if e.get("overlap")]
+    assert not under, f"{page}: equations under their number:\n{_lines(under)}"
+    no_cue = [e for e in desktop + phone if e["hidden"] > TOLERANCE
+              and not (e["scrolls"] and e["cue"])]  # fmt: skip
+    assert not no_cue, (
+        f"{page}: cut-off equations with no scroll cue:\n{_lines(no_cue)}"
+    )
+    wide = [f"{e['eqno'] or e['id']}: {e['hidden']} px" for e in desktop
+            if e["hidden"] > TOLERANCE]  # fmt: skip
+    print(f"{page}: {len(wide)} of {len(desktop)} equations scroll at 1366 px {wide}")
+    if STRICT_EQUATION_FIT:
+        assert not wide, f"{page}: equations too wide at 1366 px:\n{_lines(wide)}"
+
+
+# ---- Accessibility ------------------------------------------------------------
+
+
+@pytest.mark.parametrize("page", [p for p in PAGES if p != "index.html"])
+def test_axe_finds_no_serious_violations(report, page):
+    violations = report(page).axe
+    assert not violations, f"{page}: axe-core:\n" + _lines(
+        json.dumps(v) for v in violations
+    )
+
+
+def test_screenshots(report):
+    for page in CHAPTERS:
+        report(page)
+    for name in ("book-07-qlearning-1366.png", "book-07-qlearning-390.png"):
+        path = SCREENSHOTS / name
+        assert path.is_file() and path.stat().st_size > 10_000, path
