@@ -23,7 +23,7 @@ NOTEBOOK_DIR = ROOT / "book"
 
 #: Options that keep JupyterLab from reaching the network on its own.
 OFFLINE_OPTIONS = (
-    "--LabApp.news_url=",
+    "--LabApp.news_url=None",
     "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
 )
 

@@ -116,6 +116,9 @@ def _check_config(app, config) -> None:
     # with widget outputs; the book has none, so load nothing.
     if hasattr(config, "nb_ipywidgets_js"):
         config.nb_ipywidgets_js = {}
+    # One search box: the sidebar's field (and the header's magnifier where
+    # the sidebar is folded away), not also pydata's top navbar field.
+    config.html_theme_options = {**config.html_theme_options, "navbar_persistent": []}
     config.html_static_path = [*config.html_static_path, str(ASSETS)]
     config.templates_path = [str(TEMPLATES), *config.templates_path]
 
@@ -207,7 +210,8 @@ def _search_text(app) -> dict[str, str]:
     """Per page, the prose the search previews quote (``{docname: html}``)."""
     env = app.env
     return {
-        docname: _prose(env.get_doctree(docname)) for docname in sorted(env.found_docs)
+        docname: _prose(env.get_and_resolve_doctree(docname, app.builder))
+        for docname in sorted(env.found_docs)
     }
 
 
@@ -230,7 +234,8 @@ def setup(app):
     # MathJax on every page, so the search previews can typeset their math
     app.set_html_assets_policy("always")
     app.add_css_file("rlnotes.css", priority=900)
+    # before _page_context, which copies the page's script list
+    app.connect("html-page-context", _search_page, priority=400)
     app.connect("html-page-context", _page_context)
-    app.connect("html-page-context", _search_page)
     app.connect("build-finished", _finish)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}

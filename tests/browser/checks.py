@@ -114,7 +114,15 @@ class _NumberParser(HTMLParser):
                 capture[1]["text"] += data
                 return
 
+    def handle_startendtag(self, tag, attrs):
+        self.handle_starttag(tag, attrs)  # <img ... />: nothing to close
+        if tag not in _VOID:
+            self.handle_endtag(tag)
+
     def handle_endtag(self, tag):
+        open_tags = {t.split(":")[-1].split(".")[0] for t, _r, _c in self.stack}
+        if tag in _VOID or tag not in open_tags:
+            return  # a stray end tag closes nothing
         while self.stack:
             open_tag, record, capture = self.stack.pop()
             if capture:
@@ -214,8 +222,12 @@ AXE_PATH = (
 #: Impacts that fail a page.
 AXE_FAILING = ("serious", "critical")
 
+# MathJax's output (thousands of mjx-* elements per chapter, their text is in
+# the hidden assistive MathML) is left out: it multiplies axe's run time by ten
+# and inherits its colours from the text around it, which axe does check.
 _AXE_RUN_JS = """async (impacts) => {
-  const result = await axe.run(document, { resultTypes: ["violations"] });
+  const context = { include: [document], exclude: [["mjx-container"]] };
+  const result = await axe.run(context, { resultTypes: ["violations"] });
   return result.violations.filter((v) => impacts.includes(v.impact)).map((v) => ({
     id: v.id, impact: v.impact, help: v.help, count: v.nodes.length,
     nodes: v.nodes.slice(0, 4).map((n) => n.target.join(" ")),

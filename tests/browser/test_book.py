@@ -343,7 +343,7 @@ def test_numbers_are_per_chapter_from_the_file_prefix(page):
             kinds.setdefault(kind, [])
             if int(rest) not in kinds[kind]:
                 kinds[kind].append(int(rest))
-    assert numbers.get(next(iter(numbers))).kind == "chapter"
+    assert ("chapter", str(chapter)) in numbers.values(), f"{page}: title unnumbered"
     for kind, seen in kinds.items():
         assert seen == list(range(1, len(seen) + 1)), f"{page}: {kind} numbers {seen}"
     text = (HTML / page).read_text(encoding="utf-8")
@@ -425,8 +425,36 @@ def test_figures_are_numbered_captioned_and_described(report, page):
     assert not wrong, f"{page}: figures with metadata render wrong:\n{_lines(wrong)}"
     bare = [f for f in figures if not f["figure"] or is_file_path(f["alt"])]
     print(f"{page}: {len(figures)} figures, {len(bare)} without caption or alt text")
+    small = [
+        f"{f['figure'] or f['src']}: {px:.1f} px"
+        for f in figures
+        if (px := _smallest_text_px(page, f)) is not None and px < MIN_TEXT_PX
+    ]
+    print(f"{page}: {len(small)} figures with text under {MIN_TEXT_PX} px {small}")
     if STRICT_FIGURES:
         assert not bare, f"{page}: figures without caption/alt:\n{_lines(bare)}"
+        assert not small, f"{page}: figure text too small:\n{_lines(small)}"
+
+
+#: Smallest readable figure text at the width the figure is shown (issue 7).
+MIN_TEXT_PX = 9
+
+
+def _smallest_text_px(page: str, figure: dict) -> float | None:
+    """Size in CSS px of the smallest text in a matplotlib SVG, as shown.
+
+    matplotlib draws text as glyph paths at size 100 scaled by
+    ``fontsize / 100`` (``scale(0.1 -0.1)`` for 10 pt) in the SVG's user
+    units, and the image is shown at ``width`` px for ``viewBox`` units.
+    """
+    if not figure["src"].endswith(".svg") or not figure["width"]:
+        return None
+    svg = (HTML / _resolve(page, figure["src"])).read_text(encoding="utf-8")
+    box = re.search(r'viewBox="[\d.]+ [\d.]+ ([\d.]+) [\d.]+"', svg)
+    scales = [float(x) for x in re.findall(r"scale\(([\d.]+) -[\d.]+\)", svg)]
+    if not box or not scales:
+        return None
+    return min(scales) * 100 * figure["width"] / float(box.group(1))
 
 
 # ---- Pages that fit ---------------------------------------------------------
@@ -480,3 +508,35 @@ def test_screenshots(report):
     for name in ("book-07-qlearning-1366.png", "book-07-qlearning-390.png"):
         path = SCREENSHOTS / name
         assert path.is_file() and path.stat().st_size > 10_000, path
+
+
+def test_label_numbers_reads_what_sphinx_prints():
+    page = """<nav><section id="nav"><h2><span class="section-number">9. </span>X
+    </h2></section></nav><main><article class="bd-article" role="main">
+    <section id="dp"><h1><span class="section-number">5. </span>DP<a class="headerlink"
+    href="#dp">#</a></h1><section id="pe"><span id="sec-05-pe"></span><h2>
+    <span class="section-number">5.2. </span>Policy evaluation</h2>
+    <div class="math notranslate nohighlight" id="equation-eq-05-bellman">
+    <span class="eqno">(5.3)<a class="headerlink" href="#equation-eq-05-bellman">#</a>
+    </span>\\[ v = r \\]</div>
+    <figure class="align-default" id="fig-05-grid"><img alt="A grid" src="g.svg"/>
+    <figcaption><p><span class="caption-number">Figure 5.1 </span><span
+    class="caption-text">The grid.</span></p></figcaption></figure>
+    <div class="proof algorithm admonition" id="alg-05-pe"><p class="admonition-title">
+    <span class="caption-number">Algorithm 5.1 </span> (Policy evaluation)</p></div>
+    <div class="exercise admonition" id="ex-05-2"><p class="admonition-title">
+    <span class="caption-number">Exercise 5.2 </span></p></div>
+    <section id="deep"><h3>Unnumbered</h3></section>
+    </section></section></article></main>"""
+    numbers = label_numbers(page)
+    assert numbers == {
+        "dp": ("chapter", "5"),
+        "pe": ("section", "5.2"),
+        "sec-05-pe": ("section", "5.2"),
+        "eq-05-bellman": ("equation", "5.3"),
+        "fig-05-grid": ("figure", "5.1"),
+        "alg-05-pe": ("algorithm", "5.1"),
+        "ex-05-2": ("exercise", "5.2"),
+    }
+    with pytest.raises(TypeError):
+        label_numbers(5)
