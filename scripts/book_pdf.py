@@ -37,6 +37,8 @@ PRINT_PAGE = "_rlnotes_print.html"
 ARTICLE_START = '<article class="bd-article">'
 _ID = re.compile(r'\bid="([^"]+)"')
 _HREF = re.compile(r'\bhref="([^"#]*)(#[^"]*)?"')
+#: Milliseconds allowed to load and typeset the joined page.
+TIMEOUT = 900_000
 MARGIN = {"top": "16mm", "bottom": "18mm", "left": "14mm", "right": "14mm"}
 FOOTER = (
     '<div style="font-size:8px;width:100%;text-align:center;color:#555">'
@@ -136,11 +138,12 @@ def print_book(html_dir: Path = HTML_DIR, out: Path | None = None) -> Path:
                 context = chromium.new_context(viewport={"width": 1100, "height": 1400})
                 log = browser.block_network(context)
                 page = context.new_page()
-                page.goto(target.resolve().as_uri(), wait_until="load", timeout=120_000)
+                # the whole book in one page: typesetting it takes a while
+                page.goto(target.resolve().as_uri(), wait_until="load", timeout=TIMEOUT)
                 page.wait_for_function(
                     "window.MathJax && MathJax.startup && MathJax.startup.promise"
                     " && MathJax.startup.promise.then(() => true)",
-                    timeout=300_000,
+                    timeout=TIMEOUT,
                 )
                 page.evaluate("document.fonts.ready.then(() => true)")
                 page.emulate_media(media="print")

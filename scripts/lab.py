@@ -21,10 +21,12 @@ ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 NOTEBOOK_DIR = ROOT / "book"
 
-#: Options that keep JupyterLab from reaching the network on its own.
+#: Options that keep JupyterLab from reaching the network on its own: no news
+#: feed, no update check, an extension manager that never queries PyPI.
 OFFLINE_OPTIONS = (
     "--LabApp.news_url=None",
     "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
+    "--LabApp.extension_manager=readonly",
 )
 
 
@@ -43,11 +45,14 @@ def lab_command(*options: str, notebook_dir: Path = NOTEBOOK_DIR) -> list[str]:
     for option in options:
         if not isinstance(option, str):
             raise TypeError(f"options must be strings, not {type(option).__name__}")
+    # containers and CI run as root, which jupyter-server refuses by default
+    as_root = ["--allow-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
     return [
         str(jupyter),
         "lab",
         f"--ServerApp.root_dir={notebook_dir}",
         *OFFLINE_OPTIONS,
+        *as_root,
         *options,
     ]
 

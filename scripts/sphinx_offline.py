@@ -157,6 +157,7 @@ def _page_context(app, pagename, templatename, context, doctree) -> None:
         )
     if doctree is None or "body" not in context:
         return
+    context["body"] = _accessible(context["body"])
     if not str(app.env.doc2path(pagename)).endswith(".ipynb"):
         return
     name = posixpath.basename(pagename)
@@ -171,6 +172,26 @@ def _page_context(app, pagename, templatename, context, doctree) -> None:
     end = body.find("</h1>")
     at = end + len("</h1>") if end >= 0 else 0
     context["body"] = body[:at] + links + body[at:]
+
+
+#: Markup of other extensions that axe-core reports as serious or critical,
+#: and what replaces it:
+#: - myst-nb's folded cells ("Show code cell output") are labelled "Toggle
+#:   hidden content", a name that leaves out their visible text
+#:   (label-content-name-mismatch): the visible text names them.
+#: - docutils' bibliography is a role="list" of role="doc-biblioentry"
+#:   entries, a role ARIA 1.2 deprecated and no longer a list item
+#:   (aria-required-children): the entries become list items.
+_ACCESSIBLE = (
+    ('<summary aria-label="Toggle hidden content">', "<summary>"),
+    ('role="doc-biblioentry"', 'role="listitem"'),
+)
+
+
+def _accessible(body: str) -> str:
+    for old, new in _ACCESSIBLE:
+        body = body.replace(old, new)
+    return body
 
 
 def _search_page(app, pagename, templatename, context, doctree) -> None:

@@ -43,6 +43,21 @@
     return text;
   };
 
+  // Result titles are section titles, which may hold math too ("2.6. Why not
+  // both \(T = \infty\) ..."): typeset each result once it is listed.
+  const typeset = (nodes) => {
+    if (!(window.MathJax && MathJax.startup && MathJax.startup.promise)) return;
+    MathJax.startup.promise.then(() => MathJax.typesetPromise(nodes)).catch(() => {});
+  };
+  const results = document.getElementById("search-results");
+  if (results && window.MutationObserver) {
+    new MutationObserver(() => {
+      const fresh = [...results.querySelectorAll("li > a:not([data-rlnotes-typeset])")];
+      fresh.forEach((a) => a.setAttribute("data-rlnotes-typeset", ""));
+      if (fresh.some((a) => a.textContent.includes("\\("))) typeset(fresh);
+    }).observe(results, { childList: true, subtree: true });
+  }
+
   const makeSummary = Search.makeSearchSummary;
   Search.makeSearchSummary = (htmlText, keywords, anchor) => {
     const summary = makeSummary(htmlText, keywords, anchor);

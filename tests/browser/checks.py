@@ -225,8 +225,12 @@ AXE_FAILING = ("serious", "critical")
 # MathJax's output (thousands of mjx-* elements per chapter, their text is in
 # the hidden assistive MathML) is left out: it multiplies axe's run time by ten
 # and inherits its colours from the text around it, which axe does check.
+# Syntax-highlighted code (three quarters of a chapter's elements) is left
+# out too and checked by CODE_CONTRAST_JS instead, which covers every token
+# colour on the page in a fraction of the time.
 _AXE_RUN_JS = """async (impacts) => {
-  const context = { include: [document], exclude: [["mjx-container"]] };
+  const context = { include: [document],
+    exclude: [["mjx-container"], ["div.highlight pre"]] };
   const result = await axe.run(context, { resultTypes: ["violations"] });
   return result.violations.filter((v) => impacts.includes(v.impact)).map((v) => ({
     id: v.id, impact: v.impact, help: v.help, count: v.nodes.length,
@@ -257,3 +261,41 @@ def is_file_path(text: str) -> bool:
     return bool(re.fullmatch(r"[\w./\\-]+\.(svg|png|jpe?g|gif|pdf)", text, re.I)) or (
         "/" in text and " " not in text
     )
+
+
+#: Every distinct (token colour, code background) pair in the page's
+#: highlighted code whose WCAG contrast ratio is under ``min_ratio``
+#: (argument); each as {color, background, ratio, token, example}.
+CODE_CONTRAST_JS = """(minRatio) => {
+  const rgb = (c) => (c.match(/[\\d.]+/g) || []).map(Number);
+  const lum = ([r, g, b]) => {
+    const f = (v) => {
+      v /= 255;
+      return v <= 0.03928 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4;
+    };
+    return 0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b);
+  };
+  const background = (el) => {
+    for (let e = el; e; e = e.parentElement) {
+      const c = rgb(getComputedStyle(e).backgroundColor);
+      if (c.length >= 3 && (c.length < 4 || c[3] > 0)) return c;
+    }
+    return [255, 255, 255];
+  };
+  const seen = new Map();
+  for (const pre of document.querySelectorAll("div.highlight pre")) {
+    const bg = background(pre);
+    for (const el of [pre, ...pre.querySelectorAll("span")]) {
+      if (!el.textContent.trim()) continue;
+      const fg = rgb(getComputedStyle(el).color);
+      const key = fg.join(",") + "/" + bg.join(",");
+      if (seen.has(key)) continue;
+      const [a, b] = [lum(fg), lum(bg)].sort((x, y) => y - x);
+      seen.set(key, {
+        color: `rgb(${fg.slice(0, 3)})`, background: `rgb(${bg.slice(0, 3)})`,
+        ratio: Math.round(((a + 0.05) / (b + 0.05)) * 100) / 100,
+        token: el.className || "pre", example: el.textContent.trim().slice(0, 20) });
+    }
+  }
+  return [...seen.values()].filter((v) => v.ratio < minRatio);
+}"""

@@ -20,6 +20,7 @@ import nbformat
 import pytest
 import yaml
 from checks import (
+    CODE_CONTRAST_JS,
     FIGURES_JS,
     MATH_COUNTS_JS,
     PAGE_FIT_JS,
@@ -102,6 +103,7 @@ class Report:
     desktop: dict = field(default_factory=dict)
     phone: dict = field(default_factory=dict)
     axe: list[dict] = field(default_factory=list)
+    code_contrast: list[dict] = field(default_factory=list)
 
 
 def _screenshot(page, name: str, selector: str | None = None) -> None:
@@ -132,6 +134,7 @@ def _measure(chrome, server, page_name: str, scheme: str) -> Report:
         report.figures = page.evaluate(FIGURES_JS)
         report.desktop = page.evaluate(PAGE_FIT_JS, TOLERANCE)
         report.axe = axe_violations(page)
+        report.code_contrast = page.evaluate(CODE_CONTRAST_JS, 4.5)
         stem = posixpath.basename(page_name).removesuffix(".html")
         if page_name in CHAPTERS:
             _screenshot(page, f"book-{stem}-1366.png", "div.math mjx-container")
@@ -252,6 +255,12 @@ def test_search_finds_a_chapter_with_typeset_previews(chromium, server, scheme):
             " && !document.querySelector('.rlnotes-math-pending')",
             timeout=15000,
         )
+        try:  # titles and previews are typeset as they are listed
+            page.wait_for_function(
+                f"({RAW_TEX_JS})('#search-results').length === 0", timeout=15000
+            )
+        except Exception:  # Playwright's TimeoutError: reported just below
+            pass
         previews = page.eval_on_selector_all(
             "#search-results p.context", "els => els.map(e => e.textContent)"
         )
@@ -500,6 +509,8 @@ def test_axe_finds_no_serious_violations(report, page):
     assert not violations, f"{page}: axe-core:\n" + _lines(
         json.dumps(v) for v in violations
     )
+    low = report(page).code_contrast  # the code that axe leaves out
+    assert not low, f"{page}: code colours under 4.5:1:\n{_lines(low)}"
 
 
 def test_screenshots(report):
