@@ -24,6 +24,8 @@ import sys
 import time
 from pathlib import Path
 
+import yaml
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 
@@ -108,8 +110,8 @@ def joined_page(html_dir: Path, docnames: list[str]) -> tuple[Path, str]:
             f"{inner}</section>"
         )
     shell = (html_dir / f"{docnames[0]}.html").read_text(encoding="utf-8")
-    title = re.search(r"<title>(.*?)</title>", shell, re.S)
-    book_title = title.group(1).split(" — ")[-1] if title else "rlnotes"
+    config = yaml.safe_load((ROOT / "_config.yml").read_text(encoding="utf-8"))
+    book_title = config.get("title") or "rlnotes"
     shell = re.sub(
         r"<title>.*?</title>",
         f"<title>{html.escape(book_title)}</title>",

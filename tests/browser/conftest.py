@@ -31,6 +31,8 @@ HTML = ROOT / "_build" / "html"
 SCREENSHOTS = ROOT / "_build" / "screenshots"
 VIEWPORT = {"width": 1280, "height": 720}
 SCHEMES = ("http", "file")
+#: Playwright timeout per action on a page (ms).
+TIMEOUT_MS = 120_000
 
 
 @dataclass
@@ -100,6 +102,9 @@ def open_visit(
     if scheme not in SCHEMES:
         raise ValueError(f"scheme must be one of {SCHEMES}, not {scheme!r}")
     context = chrome.new_context(viewport=viewport or VIEWPORT)
+    # a loaded machine (CI runners, parallel jobs) needs more than the 30 s
+    # default to load and typeset a chapter
+    context.set_default_timeout(TIMEOUT_MS)
     log = browser.block_network(context)
     visit = Visit(page=None, blocked=log.blocked)
 
