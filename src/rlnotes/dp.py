@@ -4,19 +4,35 @@ Policy evaluation is the MRP Bellman equation of ``mdp.mrp(pi)``; value iteratio
 repeats the Bellman optimality backup. Both share ``MRP.sweeps``' convergence loop.
 Policy evaluation sweeps are synchronous (two arrays) by default, as in S&B's
 Figure 4.1; ``in_place=True`` gives the in-place variant of the book's pseudocode.
+
+Every algorithm runs on the model's one representation: dense numpy products for
+small models, and for big ones one sparse product per sweep,
+``(R + gamma * (P_sa @ V)).reshape(S, A).max(1)``, with nothing per state in Python
+(except the in-place, Gauss-Seidel sweeps, which are sequential by definition).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
 from . import _checks
-from .models import MDP, _converge, q_from_v
+from .models import (
+    _CSR,
+    MDP,
+    _converge,
+    _finite_states,
+    _policy_csr,
+    _q,
+    _reachable,
+    _solve,
+    q_from_v,
+)
 from .policies import (
+    _greedy_mask,
     check_policy,
-    greedy_actions,
     greedy_from_q,
     greedy_policy,
     uniform_policy,
@@ -24,6 +40,7 @@ from .policies import (
 
 __all__ = [
     "DPResult",
+    "modified_policy_iteration",
     "policy_evaluation",
     "q_from_v",
     "policy_improvement",
@@ -89,10 +106,12 @@ def _proper_greedy(mdp: MDP, Q: np.ndarray) -> np.ndarray:
     pi = np.array(greedy_from_q(mdp, Q))
     if mdp.gamma < 1.0:
         return pi
-    tied = greedy_actions(mdp, Q)
+    tied = _greedy_mask(mdp, Q)
     done = mdp.terminal.copy()
+    S, A = mdp.n_states, mdp.n_actions
     while True:
-        toward = tied & (mdp.P[:, :, done].sum(axis=2) > 0) & ~done[:, None]
+        into = mdp._csr.matvec(done.astype(float)).reshape(S, A) > 0
+        toward = tied & into & ~done[:, None]
         states = np.flatnonzero(toward.any(axis=1))
         if states.size == 0:
             return pi
@@ -102,53 +121,240 @@ def _proper_greedy(mdp: MDP, Q: np.ndarray) -> np.ndarray:
 
 
 def _result(mdp: MDP, V: np.ndarray, iterations: int, pi=None) -> DPResult:
-    Q = q_from_v(mdp, V)
+    Q = _q(mdp, V)
     pi = _proper_greedy(mdp, Q) if pi is None else np.array(pi)
     _readonly(V, Q, pi)
     return DPResult(V=V, Q=Q, policy=pi, iterations=iterations)
+
+
+def _evaluate(mdp: MDP, pi: np.ndarray, V0=None) -> np.ndarray:
+    """Exact ``V_pi`` of a policy the algorithm made (no re-validation, no MRP).
+
+    The same arithmetic as ``mdp.mrp(pi).values()``: the textbook einsum and
+    ``numpy.linalg.solve`` for small models, a sparse solve for big ones.
+    """
+    R_pi = np.einsum("sa,sa->s", pi, mdp.R)
+    if mdp._dense_kernel:
+        P_pi = np.einsum("sa,sat->st", pi, mdp.P)
+        model = SimpleNamespace(_dense_kernel=True, P=P_pi)
+        csr = None
+    else:
+        csr = _policy_csr(mdp, pi)
+        model = SimpleNamespace(_dense_kernel=False, _csr=csr)
+    if mdp.gamma < 1.0:
+        zero = np.zeros(mdp.n_states, dtype=bool)
+    else:
+        if csr is None:
+            csr = _CSR.from_dense(model.P)
+        zero = _finite_states(csr, R_pi, mdp.gamma, mdp.states)
+    return _solve(model, R_pi, mdp.gamma, zero, V0)
+
+
+def _deterministic(mdp: MDP, Q: np.ndarray) -> np.ndarray:
+    """The one-hot greedy policy of ``Q`` (ties: lowest index), unchecked."""
+    best = _greedy_mask(mdp, Q)
+    pi = np.zeros(best.shape)
+    pi[np.arange(mdp.n_states), np.argmax(best, axis=1)] = 1.0
+    return pi
 
 
 def policy_iteration(mdp: MDP, policy=None, max_iterations: int = 1000) -> DPResult:
     """Policy iteration: evaluate, improve, repeat until the policy is stable.
 
     Starts from ``policy`` (default: uniform random). Each evaluation is exact (the
-    linear solve of ``mdp.mrp(pi)``). The policy counts as stable when no action
-    improves on it by more than a rounding error in any state, which stops the
-    flip-flopping between equally good actions that an exact "policy unchanged"
-    test allows (S&B Exercise 4.4). ``iterations`` counts the evaluations and
-    ``policy`` is the stable policy itself. With gamma = 1 every policy visited
-    must reach a terminal state; evaluating one that does not raises ValueError.
+    linear solve of ``mdp.mrp(pi)``: ``numpy.linalg.solve`` on small models, a
+    sparse direct solve on big ones, and warm-started BiCGSTAB above
+    ``models.DIRECT_SOLVE_LIMIT`` states). The policy counts as stable when no
+    action improves on it by more than a rounding error in any state, which stops
+    the flip-flopping between equally good actions that an exact "policy
+    unchanged" test allows (S&B Exercise 4.4). ``iterations`` counts the
+    evaluations and ``policy`` is the stable policy itself. With gamma = 1 every
+    policy visited must reach a terminal state; evaluating one that does not
+    raises ValueError.
     """
     mdp = _mdp(mdp)
     pi = uniform_policy(mdp) if policy is None else check_policy(mdp, policy)
     max_iterations = _checks.positive_int("max_iterations", max_iterations, False)
+    V = None
     for iteration in range(1, max_iterations + 1):
-        V = mdp.mrp(pi).values()
-        Q = q_from_v(mdp, V)
+        V = _evaluate(mdp, pi, V)
+        Q = _q(mdp, V)
         V_pi = np.einsum("sa,sa->s", pi, np.where(mdp.allowed, Q, 0.0))
         tolerance = 1e-9 * max(1.0, np.abs(V).max())
         if np.all(Q.max(axis=1) - V_pi <= tolerance):
             return _result(mdp, V, iteration, pi)
-        pi = greedy_from_q(mdp, Q)
+        pi = _deterministic(mdp, Q)
     raise ValueError(f"policy iteration did not stabilise in {max_iterations} steps")
 
 
+def _check_undiscounted(mdp: MDP) -> None:
+    """With gamma = 1, refuse at once a model in which some state cannot reach a
+    zero-reward absorbing state under any policy (then no policy is proper and the
+    values need not be finite), instead of sweeping until ``SWEEP_LIMIT``."""
+    if mdp.gamma < 1.0:
+        return
+    S, A = mdp.n_states, mdp.n_actions
+    csr = mdp._csr
+    loops = csr.diagonal(A).reshape(S, A)
+    still = np.abs(loops - 1.0) <= _checks.ATOL
+    zero = np.all(~mdp.allowed | (still & (mdp.R == 0)), axis=1)
+    graph = csr.transpose()  # (S, S*A): column s*A + a -> row s'
+    state_of = graph.indices // A  # s' <- s*A + a  becomes  s' <- s
+    backwards = _CSR.build(graph.indptr, state_of, graph.data, (S, S))
+    reach = _reachable(backwards, zero)
+    if not reach.all():
+        bad = [mdp.states[i] for i in np.flatnonzero(~reach)[:12]]
+        more = ", ..." if (~reach).sum() > 12 else ""
+        raise ValueError(
+            "with gamma=1 value iteration needs every state to be able to reach a "
+            f"zero-reward absorbing state; {bad}{more} cannot under any policy, so "
+            "their values need not be finite (use gamma < 1)"
+        )
+
+
+def _threshold(mdp: MDP, theta, epsilon) -> float:
+    """The sweep-change threshold: ``theta``, or the epsilon-optimal rule's."""
+    if epsilon is None:
+        return _checks.positive_real("theta", 1e-10 if theta is None else theta)
+    if theta is not None:
+        raise ValueError(
+            "give theta (sup-norm rule) or epsilon (epsilon-optimal), not both"
+        )
+    epsilon = _checks.positive_real("epsilon", epsilon)
+    if mdp.gamma == 1.0:
+        raise ValueError("the epsilon-optimal stopping rule needs gamma < 1")
+    if mdp.gamma == 0.0:
+        return np.inf  # one sweep gives V* = max_a R exactly
+    return epsilon * (1.0 - mdp.gamma) / (2.0 * mdp.gamma)
+
+
+def _optimal_sweeps(mdp: MDP, V: np.ndarray, in_place: bool):
+    """Successive Bellman optimality backups ``V_1, V_2, ...`` from ``V``.
+
+    Synchronous sweeps are one product per sweep (dense for small models, the
+    compiled CSR product into preallocated buffers for big ones). ``in_place``
+    (Gauss-Seidel) updates ``V[s]`` state by state, using new values at once: a
+    Python loop over the states, meant for teaching sizes (about 10 us a state).
+    """
+    S, A, gamma = mdp.n_states, mdp.n_actions, mdp.gamma
+    masked = np.where(mdp.allowed, mdp.R, -np.inf)
+    if in_place:
+        V = V.copy()
+        if mdp._dense_kernel:
+            P = mdp.P
+            while True:
+                for s in range(S):
+                    V[s] = (masked[s] + gamma * (P[s] @ V)).max()
+                yield V.copy()
+        indptr, indices, data = mdp._csr[:3]
+        action = mdp._csr.rows() % A
+        while True:
+            for s in range(S):
+                lo, hi = indptr[s * A], indptr[s * A + A]
+                PV = np.bincount(
+                    action[lo:hi], weights=data[lo:hi] * V[indices[lo:hi]], minlength=A
+                )
+                V[s] = (masked[s] + gamma * PV).max()
+            yield V.copy()
+    if mdp._dense_kernel:
+        P, all_allowed = mdp.P, bool(mdp.allowed.all())
+        while True:
+            Q = mdp.R + gamma * (P @ V)
+            V = (Q if all_allowed else np.where(mdp.allowed, Q, -np.inf)).max(axis=1)
+            yield V
+    csr, flat = mdp._csr, masked.ravel()
+    PV = np.empty(S * A)
+    while True:
+        csr.matvec(V, out=PV)
+        PV *= gamma
+        PV += flat
+        V = PV.reshape(S, A).max(axis=1)
+        yield V
+
+
 def value_iteration(
-    mdp: MDP, theta: float = 1e-10, max_sweeps: int | None = None
+    mdp: MDP,
+    theta: float | None = None,
+    max_sweeps: int | None = None,
+    *,
+    epsilon: float | None = None,
+    in_place: bool = False,
 ) -> DPResult:
     """Value iteration: ``V(s) <- max_a R[s, a] + gamma sum_s' P[s, a, s'] V(s')``.
 
-    Synchronous sweeps from ``V = 0`` until the largest change is below ``theta``;
-    ``iterations`` counts the sweeps. ``policy`` is greedy in ``Q``; with gamma = 1
-    ties are broken towards the terminal states so that the policy ends episodes.
+    Sweeps from ``V = 0``; ``iterations`` counts them. Two stopping rules:
+
+    - sup-norm (default): stop when ``max_s |V_{k+1}(s) - V_k(s)| < theta``
+      (``theta=1e-10`` if neither rule is given);
+    - epsilon-optimal: with ``epsilon``, stop when
+      ``||V_{k+1} - V_k|| < epsilon (1 - gamma) / (2 gamma)``. Then the greedy
+      policy of ``V_{k+1}`` is epsilon-optimal, ``||V_pi - V*|| < epsilon``, and
+      ``||V_{k+1} - V*|| < epsilon / 2`` (Puterman 1994, Theorem 6.3.1). Needs
+      gamma < 1 and synchronous sweeps.
+
+    ``max_sweeps=k`` runs exactly ``k`` sweeps instead. ``in_place=True`` gives
+    Gauss-Seidel sweeps (each state's new value is used at once; a Python loop over
+    the states, for teaching sizes). With gamma = 1 every state must be able to
+    reach a zero-reward absorbing state, checked up front. ``policy`` is greedy in
+    ``Q``; with gamma = 1 ties are broken towards the terminal states so that the
+    policy ends episodes.
     """
     mdp = _mdp(mdp)
-
-    def sweeps(V):
-        while True:
-            V = q_from_v(mdp, V).max(axis=1)
-            yield V
-
+    threshold = _threshold(mdp, theta, epsilon)
+    if epsilon is not None and in_place:
+        raise ValueError(
+            "the epsilon-optimal guarantee is for synchronous sweeps; use "
+            "in_place=False with epsilon"
+        )
+    if max_sweeps is None:
+        _check_undiscounted(mdp)
     V0 = np.zeros(mdp.n_states)
-    V, n = _converge(sweeps(V0), V0, theta, max_sweeps)
+    V, n = _converge(_optimal_sweeps(mdp, V0, in_place), V0, threshold, max_sweeps)
     return _result(mdp, V, n)
+
+
+def modified_policy_iteration(
+    mdp: MDP,
+    k: int = 5,
+    theta: float | None = None,
+    max_iterations: int = 100_000,
+    *,
+    epsilon: float | None = None,
+) -> DPResult:
+    """Modified policy iteration (Puterman 1994, section 6.5).
+
+    Each iteration takes one Bellman optimality backup ``V' = max_a Q(V)``, stops
+    if ``||V' - V||`` is below the threshold (``theta``, or ``epsilon``'s rule as in
+    :func:`value_iteration`, with the same guarantee), and otherwise evaluates the
+    greedy policy ``pi`` of ``Q(V)`` partially: ``k`` more backups ``V <- R_pi +
+    gamma P_pi V`` from ``V'``. ``k=0`` is value iteration; large ``k`` approaches
+    policy iteration. ``iterations`` counts the improvement steps.
+    """
+    mdp = _mdp(mdp)
+    k = _checks.positive_int("k", k)
+    threshold = _threshold(mdp, theta, epsilon)
+    max_iterations = _checks.positive_int("max_iterations", max_iterations, False)
+    _check_undiscounted(mdp)
+    S, A, gamma = mdp.n_states, mdp.n_actions, mdp.gamma
+    V = np.zeros(S)
+    for iteration in range(1, max_iterations + 1):
+        Q = _q(mdp, V)
+        V_new = Q.max(axis=1)
+        delta = np.max(np.abs(V_new - V))
+        V = V_new
+        if delta < threshold:
+            return _result(mdp, V, iteration)
+        a = np.argmax(_greedy_mask(mdp, Q), axis=1)
+        R_pi = mdp.R[np.arange(S), a]
+        if mdp._dense_kernel:
+            P_pi = mdp.P[np.arange(S), a]
+            for _ in range(k):
+                V = R_pi + gamma * (P_pi @ V)
+        else:
+            P_pi = mdp._csr.select_rows(np.arange(S) * A + a)
+            buffer = np.empty(S)
+            for _ in range(k):
+                V = R_pi + gamma * P_pi.matvec(V, out=buffer)
+    raise ValueError(
+        f"modified policy iteration did not converge in {max_iterations} iterations"
+    )

@@ -92,6 +92,7 @@ Version history: v0, first version.
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Hashable
 from numbers import Integral
 
@@ -100,7 +101,7 @@ import numpy as np
 from gymnasium import spaces
 
 from . import examples
-from .grid import GridLayout, GridMDP, check_reward
+from .grid import GridLayout, GridMDP, _reward_data, check_reward
 from .models import MDP
 
 __all__ = [
@@ -147,8 +148,10 @@ class MDPEnv(gymnasium.Env):
         self.mdp = mdp
         self.render_mode = render_mode
         if reward is None and isinstance(mdp, GridMDP):
-            reward = mdp.reward
-        self.reward = check_reward(mdp, reward)
+            self._reward_data = mdp._reward_data
+        else:
+            self._reward_data, _ = _reward_data(mdp, reward)
+        self._reward = reward
         if start is None:
             mu = (~mdp.terminal).astype(float)
             if mu.sum() == 0:
@@ -165,9 +168,14 @@ class MDPEnv(gymnasium.Env):
         self.start.flags.writeable = False
         # Cumulative distributions, normalised so the last entry is exactly 1.
         self._start_cdf = np.cumsum(mu) / mu.sum()
-        cdf = np.cumsum(mdp.P, axis=2)
-        total = cdf[:, :, -1:]
-        self._cdf = np.divide(cdf, total, out=np.zeros_like(cdf), where=total > 0)
+        # Sampling tables, from the CSR rows of P_sa: the cumulative distribution
+        # of each row (s, a) over its stored entries, as Python lists for bisect.
+        csr = mdp._csr
+        self._indptr = csr.indptr.tolist()
+        self._next = csr.indices.tolist()
+        self._prob = csr.data.tolist()
+        self._cdf = _row_cdf(csr).tolist()
+        self._payoff = np.asarray(self._reward_data).tolist()
         self.observation_space = spaces.Discrete(mdp.n_states)
         self.action_space = spaces.Discrete(mdp.n_actions)
         self.s: int | None = None
@@ -215,13 +223,21 @@ class MDPEnv(gymnasium.Env):
         if self._done:
             raise RuntimeError("the episode has ended; call reset() before step()")
         a = self._action(action)
-        s = self.s
-        s1 = self._draw(self.np_random.random(), self._cdf[s, a])
-        reward = float(self.reward[s, a, s1])
+        row = self.s * self.mdp.n_actions + a
+        lo, hi = self._indptr[row], self._indptr[row + 1]
+        k = bisect.bisect_right(self._cdf, self.np_random.random(), lo, hi - 1)
+        s1 = self._next[k]
         self.s, self.lastaction = s1, a
         self._done = bool(self.mdp.terminal[s1])
-        info = {"prob": float(self.mdp.P[s, a, s1])}
-        return self._observation(s1), reward, self._done, False, info
+        info = {"prob": self._prob[k]}
+        return self._observation(s1), self._payoff[k], self._done, False, info
+
+    @property
+    def reward(self) -> np.ndarray:
+        """The (S, A, S) table ``r(s, a, s')`` the environment pays (dense view)."""
+        if self._reward is None and isinstance(self.mdp, GridMDP):
+            return self.mdp.reward
+        return check_reward(self.mdp, self._reward)
 
     @property
     def state(self) -> Hashable:
@@ -239,6 +255,21 @@ class MDPEnv(gymnasium.Env):
         if self.lastaction is not None:
             text += f" (after {self.mdp.actions[self.lastaction]!r})"
         return text + "\n"
+
+
+def _row_cdf(csr) -> np.ndarray:
+    """Each row's cumulative sums over its stored entries, divided by the row's
+    total so that the last entry is exactly 1 (rows of unavailable actions stay
+    empty). Summed left to right, as ``numpy.cumsum`` of the dense row would."""
+    counts = np.diff(csr.indptr)
+    cum = np.array(csr.data, dtype=float)
+    for j in range(1, int(counts.max(initial=0))):
+        k = csr.indptr[:-1][counts > j] + j
+        cum[k] = cum[k - 1] + cum[k]
+    nonempty = counts > 0
+    total = np.zeros(len(counts))
+    total[nonempty] = cum[csr.indptr[1:][nonempty] - 1]
+    return cum / np.repeat(total, counts)
 
 
 # --- grid worlds ------------------------------------------------------------------

@@ -40,11 +40,12 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from numbers import Real
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 
 from . import _checks
-from .models import MDP
+from .models import _CSR, DENSE_LIMIT, MDP, _Sparse
 
 __all__ = [
     "ACTIONS",
@@ -300,7 +301,8 @@ class GridMDP(MDP):
     ``layout`` is the :class:`GridLayout` the environments render; ``reward`` is
     ``r(s, a, s') = E[R_{t+1} | s, a, s']`` (S&B eq. 3.6), shape (S, A, S), the
     reward a sampled transition pays. Its expectation is ``R``:
-    ``sum_s' P[s, a, s'] r(s, a, s') = R[s, a]``.
+    ``sum_s' P[s, a, s'] r(s, a, s') = R[s, a]``. Like ``P``, ``reward`` is a dense
+    view of a sparse table (``reward_sa``, the same pattern as ``P_sa``).
     """
 
     layout: GridLayout = None
@@ -316,23 +318,66 @@ class GridMDP(MDP):
             raise ValueError(
                 "the states of a GridMDP must be the layout's cells in order"
             )
-        object.__setattr__(self, "reward", check_reward(self, self.reward))
+        data, dense = _reward_data(self, self.__dict__.get("reward"))
+        object.__setattr__(self, "_reward_data", data)
+        if dense is None:
+            self.__dict__.pop("reward", None)
+        else:
+            object.__setattr__(self, "reward", dense)
+
+    def __getattr__(self, name: str):
+        if name == "reward":
+            value = _reward_view(self, self._reward_data)
+        elif name == "reward_sa":
+            csr = self._csr
+            value = csr._replace(data=self._reward_data).scipy()
+        else:
+            return super().__getattr__(name)
+        object.__setattr__(self, name, value)
+        return value
 
 
-def check_reward(mdp: MDP, reward) -> np.ndarray:
-    """``reward`` as a read-only (S, A, S) table ``r(s, a, s')`` that fits ``mdp``.
+# The field's default lives in the dataclass __init__; without the class attribute,
+# a GridMDP that keeps its reward sparse builds ``reward`` on first use.
+del GridMDP.reward
 
-    Checks the shape and that its expectation under ``P`` is ``R`` wherever an
-    action is allowed. ``None`` gives the table ``r(s, a, s') = R[s, a]``, exact for
-    every MDP whose reward depends on ``(s, a)`` only.
+
+def _reward_view(mdp: MDP, data: np.ndarray) -> np.ndarray:
+    """The dense (S, A, S) table of reward data aligned with ``mdp``'s CSR entries."""
+    S, A = mdp.n_states, mdp.n_actions
+    if S * A * S > DENSE_LIMIT:
+        raise ValueError(
+            f"reward would be a dense array of shape {(S, A, S)}; use "
+            "reward_sa, the scipy.sparse table with the pattern of P_sa"
+        )
+    csr = mdp._csr
+    r = csr._replace(data=data).dense().reshape(S, A, S)
+    r.flags.writeable = False
+    return r
+
+
+def _reward_data(mdp: MDP, reward):
+    """``r(s, a, s')`` at the stored entries of ``mdp.P_sa``, checked to average to
+    ``R``; and the dense table when one was given (else None).
+
+    ``reward`` is None (``r = R[s, a]``), a dense (S, A, S) array, a scipy.sparse
+    (S*A, S) matrix, or the internal aligned form :func:`build` makes.
     """
     S, A = mdp.n_states, mdp.n_actions
+    csr = mdp._csr
+    rows = csr.rows()
+    dense = None
     if reward is None:
-        r = np.repeat(np.asarray(mdp.R)[:, :, None], S, axis=2)
-        r.flags.writeable = False
-        return r
-    r = _checks.real_array("reward", reward, (S, A, S))
-    expected = np.einsum("sat,sat->sa", mdp.P, r)
+        return np.asarray(mdp.R).ravel()[rows], None
+    if isinstance(reward, _Aligned):
+        data = reward.data
+    elif _checks.is_sparse(reward):
+        r = _CSR.from_scipy("reward", reward, (S * A, S)).scipy()
+        data = np.asarray(r[rows, csr.indices], dtype=float).ravel()
+    else:
+        dense = _checks.real_array("reward", reward, (S, A, S))
+        data = dense.reshape(S * A, S)[rows, csr.indices]
+    expected = csr.row_sums(csr.data * data).reshape(S, A)
     bad = mdp.allowed & (
         np.abs(expected - mdp.R) > 1e-9 * max(1.0, np.abs(mdp.R).max())
     )
@@ -343,7 +388,32 @@ def check_reward(mdp: MDP, reward) -> np.ndarray:
             f"a={mdp.actions[a]!r}): sum_s' P r = {expected[s, a]:.12g} but "
             f"R = {mdp.R[s, a]:.12g}"
         )
-    return r
+    data = np.array(data, dtype=float)
+    data.flags.writeable = False
+    return data, dense
+
+
+class _Aligned(NamedTuple):
+    """Reward data already aligned with the entries of ``P_sa`` (internal)."""
+
+    data: np.ndarray
+
+
+def check_reward(mdp: MDP, reward) -> np.ndarray:
+    """``reward`` as a read-only (S, A, S) table ``r(s, a, s')`` that fits ``mdp``.
+
+    Checks the shape and that its expectation under ``P`` is ``R`` wherever an
+    action is allowed. ``None`` gives the table ``r(s, a, s') = R[s, a]``, exact for
+    every MDP whose reward depends on ``(s, a)`` only. A dense view, for small
+    models; the sampling code uses the sparse data directly.
+    """
+    S = mdp.n_states
+    if reward is None:
+        r = np.repeat(np.asarray(mdp.R)[:, :, None], S, axis=2)
+        r.flags.writeable = False
+        return r
+    data, dense = _reward_data(mdp, reward)
+    return dense if dense is not None else _reward_view(mdp, data)
 
 
 def build(
@@ -379,36 +449,108 @@ def build(
     if not 0.0 <= slip <= 1.0:
         raise ValueError(f"slip must be in [0, 1], got {slip}")
     cells = layout.cells
-    index = {cell: i for i, cell in enumerate(cells)}
-    S, A = len(cells), len(ACTIONS)
-    P = np.zeros((S, A, S))
-    R = np.zeros((S, A))
-    total = np.zeros((S, A, S))  # sum of p * r per (s, a, s')
-    terminal = np.array([cell in layout.terminals for cell in cells])
-    for s, cell in enumerate(cells):
-        if terminal[s]:
-            P[s, :, s] = 1.0
-            continue
-        for a, action in enumerate(ACTIONS):
-            for p, nxt, r in outcomes(
-                layout,
-                cell,
-                action,
-                step_reward=step_reward,
-                off_grid_reward=off_grid_reward,
-                slip=slip,
-            ):
-                P[s, a, index[nxt]] += p
-                R[s, a] += p * r
-                total[s, a, index[nxt]] += p * r
-    reward = np.divide(total, P, out=np.zeros_like(P), where=P > 0)
+    P, R, reward, terminal = _dynamics(layout, step_reward, off_grid_reward, slip)
     return GridMDP(
-        P,
+        _Sparse(P),
         R,
         gamma,
         states=cells,
         actions=ACTIONS,
         terminal=terminal,
         layout=layout,
-        reward=reward,
+        reward=_Aligned(reward),
     )
+
+
+def _dynamics(layout: GridLayout, step_reward, off_grid_reward, slip):
+    """Rules 1-5 of the module docstring for every cell and action at once.
+
+    The vectorised twin of :func:`outcomes`, with the same arithmetic in the same
+    order (``P[s, a, s'] += p`` and ``R[s, a] += p r`` per outcome), so the numbers
+    are those of the loop; returns the CSR arrays of ``P``, ``R``, the reward data
+    aligned with ``P``'s entries and the terminal mask.
+    """
+    if off_grid_reward is None:
+        off_grid_reward = step_reward
+    n_rows, n_cols = layout.shape
+    cells = layout.cells
+    S, A = len(cells), len(ACTIONS)
+    rr = np.array([r for r, _ in cells], dtype=np.int64)
+    cc = np.array([c for _, c in cells], dtype=np.int64)
+    index = np.full((n_rows, n_cols), -1, dtype=np.int64)
+    index[rr, cc] = np.arange(S)
+    wall = index < 0
+    exit_reward = np.full((n_rows, n_cols), np.nan)
+    for (r, c), value in layout.terminals.items():
+        exit_reward[r, c] = value
+    terminal = ~np.isnan(exit_reward[rr, cc])
+    wind = np.asarray(layout.wind, dtype=np.int64)[cc]
+
+    def slide(r, c, d_row, d_col):
+        r1, c1 = r + d_row, c + d_col
+        inside = (r1 >= 0) & (r1 < n_rows) & (c1 >= 0) & (c1 < n_cols)
+        blocked = ~inside
+        blocked[inside] = wall[r1[inside], c1[inside]]
+        return np.where(blocked, r, r1), np.where(blocked, c, c1), blocked
+
+    # Up to three outcomes per (s, a), accumulated into slots in their order.
+    slot_t = np.full((S, A, 3), -1, dtype=np.int64)
+    slot_p = np.zeros((S, A, 3))
+    slot_pr = np.zeros((S, A, 3))
+    R = np.zeros((S, A))
+    for a, action in enumerate(ACTIONS):
+        side = _PERPENDICULAR[action]
+        for direction, p in (
+            (action, 1.0 - slip),
+            (side[0], slip / 2),
+            (side[1], slip / 2),
+        ):
+            if p == 0:
+                continue
+            r1, c1, blocked = slide(rr, cc, *MOVES[direction])
+            for level in range(1, int(wind.max(initial=0)) + 1):
+                r2, c2, _ = slide(r1, c1, -1, 0)
+                gust = wind >= level
+                r1, c1 = np.where(gust, r2, r1), np.where(gust, c2, c1)
+            t = index[r1, c1]
+            exit_r = exit_reward[r1, c1]
+            reward = np.where(
+                ~np.isnan(exit_r),
+                exit_r,
+                np.where(blocked, off_grid_reward, step_reward),
+            )
+            same = slot_t[:, a] == t[:, None]
+            free = slot_t[:, a] < 0
+            j = np.where(same.any(axis=1), same.argmax(axis=1), free.argmax(axis=1))
+            rows = np.arange(S)
+            slot_t[rows, a, j] = t
+            slot_p[rows, a, j] += p
+            slot_pr[rows, a, j] += p * reward
+            R[:, a] += p * reward
+    # Teleports send every action to the destination; terminals are absorbing.
+    for (r, c), (destination, reward) in layout.teleports.items():
+        s = index[r, c]
+        slot_t[s], slot_p[s], slot_pr[s] = -1, 0.0, 0.0
+        slot_t[s, :, 0] = index[destination]
+        slot_p[s, :, 0] = 1.0
+        slot_pr[s, :, 0] = 1.0 * reward
+        R[s] = 0.0 + 1.0 * reward
+    slot_t[terminal], slot_p[terminal], slot_pr[terminal] = -1, 0.0, 0.0
+    slot_t[terminal, :, 0] = np.flatnonzero(terminal)[:, None]
+    slot_p[terminal, :, 0] = 1.0
+    R[terminal] = 0.0
+    # CSR rows s*A + a, columns sorted.
+    slot_t, slot_p, slot_pr = (x.reshape(S * A, 3) for x in (slot_t, slot_p, slot_pr))
+    used = slot_t >= 0
+    order = np.argsort(np.where(used, slot_t, S), axis=1, kind="stable")
+    take = np.take_along_axis
+    slot_t, slot_p, slot_pr = (
+        take(x, order, axis=1) for x in (slot_t, slot_p, slot_pr)
+    )
+    used = take(used, order, axis=1)
+    indptr = np.zeros(S * A + 1, dtype=np.int64)
+    np.cumsum(used.sum(axis=1), out=indptr[1:])
+    data = slot_p[used]
+    P = _CSR.build(indptr, slot_t[used], data, (S * A, S))
+    reward = slot_pr[used] / data
+    return P, R, reward, terminal

@@ -13,6 +13,16 @@ Conventions (Sutton & Barto 2018, David Silver's RL course):
 - ``MDP``: ``P[s, a, s']`` = P[S_{t+1} = s' | S_t = s, A_t = a] and
   ``R[s, a]`` = E[R_{t+1} | S_t = s, A_t = a]. Terminal states are absorbing with zero
   reward, so their value is 0.
+
+Storage. ``P`` may be given dense, as above, or as a ``scipy.sparse`` matrix: a
+chain's ``(S, S)``; an MDP's one ``(S*A, S)`` matrix whose row ``s*A + a`` is
+``P[s, a]``, or a list of ``A`` ``(S, S)`` matrices, one per action. Every model
+keeps one sparse CSR representation (``chain.P_csr``, ``mrp.P_csr``,
+``mdp.P_sa``, built on first use) and, for models of at most ``DENSE_LIMIT``
+entries, the dense textbook view ``P`` (kept, or built on first use). The
+algorithms use dense numpy products on small models (``DENSE_KERNEL_LIMIT``), so
+their numbers are exactly those of the formulas as written, and sparse products
+on big ones.
 """
 
 from __future__ import annotations
@@ -20,6 +30,8 @@ from __future__ import annotations
 import itertools
 from collections.abc import Hashable, Iterator
 from dataclasses import dataclass, field
+from numbers import Integral, Real
+from typing import NamedTuple
 
 import numpy as np
 
@@ -27,6 +39,203 @@ from . import _checks
 
 #: Upper bound on sweeps when iterating "until converged"; reaching it is an error.
 SWEEP_LIMIT = 1_000_000
+#: Largest dense transition array (entries) a model keeps or builds as ``P``.
+DENSE_LIMIT = 20_000_000
+#: Up to this many dense entries the algorithms use dense numpy products.
+DENSE_KERNEL_LIMIT = 250_000
+#: Up to this many states an exact sparse evaluation uses a direct solve
+#: (SuperLU); above it, warm-started BiCGSTAB.
+DIRECT_SOLVE_LIMIT = 200_000
+
+
+class _CSR(NamedTuple):
+    """A compressed-sparse-row matrix as plain numpy arrays (no scipy needed)."""
+
+    indptr: np.ndarray
+    indices: np.ndarray
+    data: np.ndarray
+    shape: tuple
+
+    @classmethod
+    def build(cls, indptr, indices, data, shape) -> _CSR:
+        index = np.int32 if max(shape[1], len(data)) < 2**31 - 1 else np.int64
+        arrays = (
+            np.ascontiguousarray(indptr, dtype=index),
+            np.ascontiguousarray(indices, dtype=index),
+            np.ascontiguousarray(data, dtype=float),
+        )
+        for a in arrays:
+            a.flags.writeable = False
+        return cls(*arrays, (int(shape[0]), int(shape[1])))
+
+    @classmethod
+    def from_dense(cls, M: np.ndarray) -> _CSR:
+        rows, cols = np.nonzero(M)
+        indptr = np.zeros(M.shape[0] + 1, dtype=np.int64)
+        np.cumsum(np.bincount(rows, minlength=M.shape[0]), out=indptr[1:])
+        return cls.build(indptr, cols, M[rows, cols], M.shape)
+
+    @classmethod
+    def from_scipy(cls, name: str, value, shape) -> _CSR:
+        return cls.build(*_checks.sparse_rows(name, value, shape), shape)
+
+    def rows(self) -> np.ndarray:
+        """The row of each stored entry."""
+        return np.repeat(np.arange(self.shape[0]), np.diff(self.indptr))
+
+    def dense(self) -> np.ndarray:
+        M = np.zeros(self.shape)
+        M[self.rows(), self.indices] = self.data
+        return M
+
+    def scipy(self):
+        import scipy.sparse as sp
+
+        m = sp.csr_array((self.data, self.indices, self.indptr), shape=self.shape)
+        m.has_canonical_format = True
+        return m
+
+    def diagonal(self, n_actions: int = 1) -> np.ndarray:
+        """``M[r, r // n_actions]`` for every row ``r``: the self-loop probabilities."""
+        rows = self.rows()
+        out = np.zeros(self.shape[0])
+        on = self.indices == rows // n_actions
+        out[rows[on]] = self.data[on]
+        return out
+
+    def row_sums(self, weights=None) -> np.ndarray:
+        w = self.data if weights is None else weights
+        return np.bincount(self.rows(), weights=w, minlength=self.shape[0])
+
+    def matvec(self, x: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """``M @ x``, summed over each row's entries in column order."""
+        y = np.zeros(self.shape[0]) if out is None else out
+        if out is not None:
+            y.fill(0.0)
+        _csr_matvec()(*self.shape, self.indptr, self.indices, self.data, x, y)
+        return y
+
+    def select_rows(self, rows: np.ndarray) -> _CSR:
+        """The matrix of the given rows, in that order."""
+        lo, hi = self.indptr[rows], self.indptr[rows + 1]
+        counts = (hi - lo).astype(np.int64)
+        indptr = np.zeros(len(rows) + 1, dtype=np.int64)
+        np.cumsum(counts, out=indptr[1:])
+        take = np.repeat(lo - indptr[:-1], counts) + np.arange(indptr[-1])
+        return _CSR.build(
+            indptr, self.indices[take], self.data[take], (len(rows), self.shape[1])
+        )
+
+    def transpose(self) -> _CSR:
+        order = np.argsort(self.indices, kind="stable")
+        indptr = np.zeros(self.shape[1] + 1, dtype=np.int64)
+        np.cumsum(np.bincount(self.indices, minlength=self.shape[1]), out=indptr[1:])
+        return _CSR.build(
+            indptr, self.rows()[order], self.data[order], self.shape[::-1]
+        )
+
+
+_MATVEC = []
+
+
+def _csr_matvec():
+    """scipy's compiled ``y += A @ x`` for CSR arrays, without the Python overhead
+    of ``csr_array.__matmul__`` (imported on first use)."""
+    if not _MATVEC:
+        try:
+            from scipy.sparse._sparsetools import csr_matvec
+        except ImportError:  # pragma: no cover - a scipy without the private module
+
+            def csr_matvec(n, m, indptr, indices, data, x, y):
+                import scipy.sparse as sp
+
+                y += sp.csr_array((data, indices, indptr), shape=(n, m)) @ x
+
+        _MATVEC.append(csr_matvec)
+    return _MATVEC[0]
+
+
+class _Stored:
+    """Dense and sparse views of ``P``, either one given and the other built on
+    first use (frozen dataclasses cache them with ``object.__setattr__``)."""
+
+    _SPARSE = "P_csr"
+
+    def _dense_shape(self) -> tuple:
+        return (self.n_states, self.n_states)
+
+    def __getattr__(self, name: str):
+        if name == "P":
+            value = self._dense_view()
+        elif name == "_csr":
+            P = self.__dict__.get("P")
+            if P is None:
+                raise AttributeError(name)
+            value = _CSR.from_dense(P.reshape(-1, P.shape[-1]))
+        elif name == type(self)._SPARSE:
+            value = self._csr.scipy()
+        else:
+            raise AttributeError(
+                f"{type(self).__name__!r} object has no attribute {name!r}"
+            )
+        object.__setattr__(self, name, value)
+        return value
+
+    def _dense_view(self) -> np.ndarray:
+        shape = self._dense_shape()
+        size = int(np.prod(shape, dtype=np.int64))
+        if size > DENSE_LIMIT:
+            sparse = f"{type(self).__name__.lower()}.{type(self)._SPARSE}"
+            raise ValueError(
+                f"P would be a dense array of shape {shape} ({size:.3g} entries, "
+                f"{8 * size / 1e9:.3g} GB), above DENSE_LIMIT={DENSE_LIMIT:g}; this "
+                f"model is stored sparse: use {sparse}, the scipy.sparse CSR matrix"
+                f" of shape {self._csr.shape}"
+            )
+        P = self._csr.dense().reshape(shape)
+        P.flags.writeable = False
+        return P
+
+    def _store(self, dense, csr) -> None:
+        """Keep ``dense`` as ``P`` (if not too big) or the CSR arrays ``csr``."""
+        if dense is not None and dense.size <= DENSE_LIMIT:
+            object.__setattr__(self, "P", dense)
+            return
+        if csr is None:
+            csr = _CSR.from_dense(dense.reshape(-1, dense.shape[-1]))
+        self.__dict__.pop("P", None)
+        object.__setattr__(self, "_csr", csr)
+
+    @property
+    def _dense_kernel(self) -> bool:
+        """Whether the algorithms use dense products (small models)."""
+        shape = self._dense_shape()
+        return int(np.prod(shape, dtype=np.int64)) <= DENSE_KERNEL_LIMIT
+
+
+def _square_input(model, value, labels_name):
+    """Read a chain's ``P`` (dense or sparse); set labels; return (dense, csr)."""
+    if _checks.is_sparse(value):
+        if value.ndim != 2:
+            raise ValueError(f"P must be 2-dimensional, got shape {value.shape}")
+        if value.shape[0] != value.shape[1]:
+            raise ValueError(f"P must be square (S, S), got shape {value.shape}")
+        if value.shape[0] == 0:
+            raise ValueError(f"P is empty (shape {value.shape}); a model needs states")
+        csr = _CSR.from_scipy("P", value, value.shape)
+        states = _init_labels(
+            model, labels_name, getattr(model, labels_name), csr.shape[0]
+        )
+        _checks.stochastic_csr(
+            "P", csr.indptr, csr.indices, csr.data, lambda r: repr(states[r])
+        )
+        return None, csr
+    P = _checks.square_ndim("P", value, 2)
+    if P.shape[0] != P.shape[1]:
+        raise ValueError(f"P must be square (S, S), got shape {P.shape}")
+    states = _init_labels(model, labels_name, getattr(model, labels_name), P.shape[0])
+    _checks.stochastic_rows("P", P, lambda i: repr(states[i[0]]))
+    return P, None
 
 
 class _Labelled:
@@ -81,13 +290,15 @@ def _rng(seed) -> np.random.Generator:
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class MarkovChain(_Labelled):
+class MarkovChain(_Stored, _Labelled):
     """A Markov process <S, P>: a finite set of states and a transition matrix.
 
     Parameters
     ----------
-    P : array (S, S)
+    P : array (S, S) or scipy.sparse matrix (S, S)
         Row-stochastic transition matrix, ``P[s, s'] = P[S_{t+1}=s' | S_t=s]``.
+        ``P`` is the dense view (built on first use from a sparse input), and
+        ``P_csr`` the scipy.sparse CSR matrix.
     states : sequence of hashable, optional
         State labels, in the order of the rows of ``P`` (default ``0 .. S-1``).
     """
@@ -97,20 +308,20 @@ class MarkovChain(_Labelled):
     _state_index: dict = field(init=False)
 
     def __post_init__(self):
-        P = _checks.square_ndim("P", self.P, 2)
-        if P.shape[0] != P.shape[1]:
-            raise ValueError(f"P must be square (S, S), got shape {P.shape}")
-        states = _init_labels(self, "states", self.states, P.shape[0])
-        _checks.stochastic_rows("P", P, lambda i: repr(states[i[0]]))
-        object.__setattr__(self, "P", P)
-        object.__setattr__(self, "_state_index", {s: i for i, s in enumerate(states)})
+        P, csr = _square_input(self, self.P, "states")
+        self._store(P, csr)
+        object.__setattr__(
+            self, "_state_index", {s: i for i, s in enumerate(self.states)}
+        )
 
     def __repr__(self) -> str:
         return f"MarkovChain(states={self.states!r})"
 
     def absorbing(self) -> np.ndarray:
         """Boolean mask of absorbing states (``P[s, s] == 1``)."""
-        return np.abs(np.diag(self.P) - 1.0) <= _checks.ATOL
+        P = self.__dict__.get("P")
+        diagonal = np.diag(P) if P is not None else self._csr.diagonal()
+        return np.abs(diagonal - 1.0) <= _checks.ATOL
 
     def sample(
         self, start: Hashable, steps: int, seed=None, stop_at_absorbing: bool = False
@@ -126,10 +337,17 @@ class MarkovChain(_Labelled):
         s = self.index(start)
         absorbing = self.absorbing()
         path = [s]
+        P = self.__dict__.get("P")
         for _ in range(steps):
             if stop_at_absorbing and absorbing[s]:
                 break
-            s = int(rng.choice(self.n_states, p=self.P[s]))
+            if P is not None:
+                s = int(rng.choice(self.n_states, p=P[s]))
+            else:  # the same draw, over the row's support only
+                lo, hi = self._csr.indptr[s], self._csr.indptr[s + 1]
+                s = int(
+                    self._csr.indices[lo + rng.choice(hi - lo, p=self._csr.data[lo:hi])]
+                )
             path.append(s)
         return [self.states[i] for i in path]
 
@@ -189,13 +407,13 @@ def _converge(sweeps: Iterator[np.ndarray], V, theta, max_sweeps):
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class MRP(_Labelled):
+class MRP(_Stored, _Labelled):
     """A Markov reward process <S, P, R, gamma>.
 
     Parameters
     ----------
-    P : array (S, S)
-        Row-stochastic transition matrix.
+    P : array (S, S) or scipy.sparse matrix (S, S)
+        Row-stochastic transition matrix (``P_csr`` is its sparse CSR form).
     R : array (S,)
         ``R[s] = E[R_{t+1} | S_t = s]``, the expected reward on leaving ``s``.
     gamma : float in [0, 1]
@@ -211,13 +429,14 @@ class MRP(_Labelled):
     _state_index: dict = field(init=False)
 
     def __post_init__(self):
-        chain = MarkovChain(self.P, self.states)
-        R = _checks.real_array("R", self.R, (chain.n_states,))
-        object.__setattr__(self, "P", chain.P)
+        P, csr = _square_input(self, self.P, "states")
+        R = _checks.real_array("R", self.R, (self.n_states,))
+        self._store(P, csr)
         object.__setattr__(self, "R", R)
         object.__setattr__(self, "gamma", _checks.gamma_value(self.gamma))
-        object.__setattr__(self, "states", chain.states)
-        object.__setattr__(self, "_state_index", chain._state_index)
+        object.__setattr__(
+            self, "_state_index", {s: i for i, s in enumerate(self.states)}
+        )
 
     def __repr__(self) -> str:
         return f"MRP(states={self.states!r}, gamma={self.gamma})"
@@ -225,31 +444,43 @@ class MRP(_Labelled):
     @property
     def chain(self) -> MarkovChain:
         """The Markov chain underneath, without rewards (e.g. to ``sample`` it)."""
-        return MarkovChain(self.P, self.states)
+        P = self.__dict__.get("P")
+        return MarkovChain(self.P_csr if P is None else P, self.states)
+
+    def _PV(self, V: np.ndarray) -> np.ndarray:
+        """``P @ V``: dense for small models, sparse for big ones."""
+        return self.P @ V if self._dense_kernel else self._csr.matvec(V)
 
     def backup(self, V) -> np.ndarray:
         """One Bellman backup, ``R + gamma P V``."""
         V = _checks.real_array("V", V, (self.n_states,))
-        return self.R + self.gamma * (self.P @ V)
+        return self.R + self.gamma * self._PV(V)
 
     def sweeps(self, V=None, in_place: bool = False) -> Iterator[np.ndarray]:
         """Successive estimates ``V_1, V_2, ...`` of repeated Bellman backups.
 
         Starts from ``V`` (zeros by default). Synchronous sweeps compute each
         ``V_{k+1}`` from a frozen copy of ``V_k`` (two arrays); ``in_place`` sweeps
-        the states in order and uses new values as soon as they are computed.
+        the states in order and uses new values as soon as they are computed (a
+        Python loop over the states: meant for teaching-sized models).
         The generator is infinite; each yielded array is a new copy.
         """
         if V is None:
             V = np.zeros(self.n_states)
         else:
             V = np.array(_checks.real_array("V", V, (self.n_states,)))
+        dense = self._dense_kernel
         while True:
-            if in_place:
+            if in_place and dense:
                 for s in range(self.n_states):
                     V[s] = self.R[s] + self.gamma * (self.P[s] @ V)
+            elif in_place:
+                indptr, indices, data = self._csr[:3]
+                for s in range(self.n_states):
+                    lo, hi = indptr[s], indptr[s + 1]
+                    V[s] = self.R[s] + self.gamma * (data[lo:hi] @ V[indices[lo:hi]])
             else:
-                V = self.backup(V)
+                V = self.R + self.gamma * self._PV(V)
             yield V.copy()
 
     def _finite_states(self) -> np.ndarray:
@@ -260,18 +491,7 @@ class MRP(_Labelled):
         absorbing state whose reward is 0 (then the return is a finite sum). We
         check this on the transition graph; the mask is those absorbing states.
         """
-        if self.gamma < 1.0:
-            return np.zeros(self.n_states, dtype=bool)
-        zero = self.chain.absorbing() & (self.R == 0)
-        reach = _reachable(self.P.T > 0, zero)  # backwards from the zero states
-        if not reach.all():
-            bad = [self.states[i] for i in np.flatnonzero(~reach)]
-            raise ValueError(
-                "with gamma=1 the values are defined only if every state reaches a "
-                f"zero-reward absorbing state; {bad} never do, so their returns "
-                "need not be finite and V is not unique (use gamma < 1)"
-            )
-        return zero
+        return _finite_states(self._csr, self.R, self.gamma, self.states)
 
     def values(
         self,
@@ -283,21 +503,17 @@ class MRP(_Labelled):
     ) -> np.ndarray:
         """The state-value function ``V`` solving ``V = R + gamma P V``.
 
-        ``method="exact"`` solves the linear system ``(I - gamma P) V = R``.
-        ``method="iterate"`` repeats the backup from ``V = 0`` until the largest
-        change is below ``theta``, or for exactly ``max_sweeps`` sweeps if given.
+        ``method="exact"`` solves the linear system ``(I - gamma P) V = R``
+        (``numpy.linalg.solve`` for small models, a sparse direct solve for big
+        ones). ``method="iterate"`` repeats the backup from ``V = 0`` until the
+        largest change is below ``theta``, or for exactly ``max_sweeps`` sweeps.
         """
         if method not in ("exact", "iterate"):
             raise ValueError(f"method must be 'exact' or 'iterate', got {method!r}")
         if method == "exact":
             if max_sweeps is not None or in_place:
                 raise ValueError("max_sweeps and in_place apply to method='iterate'")
-            zero = self._finite_states()
-            T = ~zero
-            V = np.zeros(self.n_states)
-            A = np.eye(T.sum()) - self.gamma * self.P[np.ix_(T, T)]
-            V[T] = np.linalg.solve(A, self.R[T])
-            return V
+            return _solve(self, self.R, self.gamma, self._finite_states())
         if max_sweeps is None:
             self._finite_states()
         V0 = np.zeros(self.n_states)
@@ -305,16 +521,68 @@ class MRP(_Labelled):
         return V
 
 
+def _finite_states(csr: _CSR, R: np.ndarray, gamma: float, states) -> np.ndarray:
+    """:meth:`MRP._finite_states` on CSR arrays (also policy iteration's check)."""
+    S = len(R)
+    if gamma < 1.0:
+        return np.zeros(S, dtype=bool)
+    zero = (np.abs(csr.diagonal() - 1.0) <= _checks.ATOL) & (R == 0)
+    reach = _reachable(csr.transpose(), zero)  # backwards from the zero states
+    if not reach.all():
+        bad = [states[i] for i in np.flatnonzero(~reach)]
+        raise ValueError(
+            "with gamma=1 the values are defined only if every state reaches a "
+            f"zero-reward absorbing state; {bad} never do, so their returns "
+            "need not be finite and V is not unique (use gamma < 1)"
+        )
+    return zero
+
+
+def _solve(model, R: np.ndarray, gamma: float, zero: np.ndarray, V0=None):
+    """``V`` with ``V[zero] = 0`` and ``(I - gamma P) V = R`` elsewhere.
+
+    ``model`` has ``P`` (dense kernel) or ``_csr``; small models use
+    ``numpy.linalg.solve``, big ones SuperLU or, above ``DIRECT_SOLVE_LIMIT``
+    states, BiCGSTAB started from ``V0``.
+    """
+    T = ~zero
+    V = np.zeros(len(R))
+    if model._dense_kernel:
+        A = np.eye(T.sum()) - gamma * model.P[np.ix_(T, T)]
+        V[T] = np.linalg.solve(A, R[T])
+        return V
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    P = model._csr.scipy()
+    if not T.all():
+        P = P[T][:, T]
+    A = (sp.identity(P.shape[0], format="csr") - gamma * P).tocsc()
+    if P.shape[0] <= DIRECT_SOLVE_LIMIT:
+        V[T] = spla.spsolve(A, R[T])
+    else:
+        x0 = None if V0 is None else V0[T]
+        x, info = spla.bicgstab(A, R[T], x0=x0, rtol=1e-13, atol=0.0, maxiter=10_000)
+        if info != 0:
+            raise ValueError(f"the iterative solve did not converge (info={info})")
+        V[T] = x
+    return V
+
+
 @dataclass(frozen=True, eq=False, repr=False)
-class MDP(_Labelled):
+class MDP(_Stored, _Labelled):
     """A Markov decision process <S, A, P, R, gamma>.
 
     Parameters
     ----------
-    P : array (S, A, S)
-        ``P[s, a, s']``, each ``P[s, a]`` a distribution over next states.
-    R : array (S, A)
-        ``R[s, a] = E[R_{t+1} | S_t = s, A_t = a]``.
+    P : array (S, A, S), or scipy.sparse (S*A, S), or list of A scipy.sparse (S, S)
+        ``P[s, a, s']``, each ``P[s, a]`` a distribution over next states. In the
+        sparse ``(S*A, S)`` form row ``s*A + a`` is ``P[s, a]``. Whatever the input,
+        ``P_sa`` is the scipy.sparse CSR ``(S*A, S)`` matrix and ``P`` the dense
+        view (for at most ``DENSE_LIMIT`` entries).
+    R : array (S, A), or r(s, a, s') as array (S, A, S) or scipy.sparse (S*A, S)
+        ``R[s, a] = E[R_{t+1} | S_t = s, A_t = a]``; a reward ``r(s, a, s')`` is
+        stored as its expectation ``R[s, a] = sum_s' P[s, a, s'] r(s, a, s')``.
     gamma : float in [0, 1]
     states, actions : sequences of hashable labels, optional
     terminal : boolean array (S,), optional
@@ -335,12 +603,14 @@ class MDP(_Labelled):
     _state_index: dict = field(init=False)
     _action_index: dict = field(init=False)
 
+    _SPARSE = "P_sa"
+
+    def _dense_shape(self) -> tuple:
+        return (self.n_states, self.n_actions, self.n_states)
+
     def __post_init__(self):
-        P = _checks.square_ndim("P", self.P, 3)
-        S, A, S2 = P.shape
-        if S != S2:
-            raise ValueError(f"P must have shape (S, A, S), got {P.shape}")
-        R = _checks.real_array("R", self.R, (S, A))
+        P, csr, S, A = _mdp_transitions(self.P)
+        R = _mdp_rewards(self.R, S, A, P, csr)
         states = _init_labels(self, "states", self.states, S)
         actions = _init_labels(self, "actions", self.actions, A)
         allowed = self._mask("allowed", self.allowed, (S, A), default=True)
@@ -349,23 +619,32 @@ class MDP(_Labelled):
         def row(i):
             return f"(s={states[i[0]]!r}, a={actions[i[1]]!r})"
 
-        _checks.stochastic_rows("P", P, row, skip=~allowed)
-        for s, a in np.argwhere(~allowed):
-            if np.any(P[s, a] != 0) or R[s, a] != 0:
-                raise ValueError(
-                    f"action {actions[a]!r} is not allowed in state {states[s]!r}, "
-                    "so its row of P and its reward must be zero"
-                )
+        if P is not None:
+            _checks.stochastic_rows("P", P, row, skip=~allowed)
+            used = P.any(axis=2)
+            loops = P[np.arange(S), :, np.arange(S)]
+        else:
+            _checks.stochastic_csr(
+                "P", *csr[:3], lambda r: row(divmod(r, A)), skip=~allowed.ravel()
+            )
+            used = (np.diff(csr.indptr) > 0).reshape(S, A)
+            loops = csr.diagonal(A).reshape(S, A)
+        bad = ~allowed & (used | (R != 0))
+        if bad.any():
+            s, a = np.argwhere(bad)[0]
+            raise ValueError(
+                f"action {actions[a]!r} is not allowed in state {states[s]!r}, "
+                "so its row of P and its reward must be zero"
+            )
         for s in np.flatnonzero(~allowed.any(axis=1)):
             raise ValueError(f"state {states[s]!r} has no allowed action")
-        for s in np.flatnonzero(terminal):
-            a = allowed[s]
-            if np.any(np.abs(P[s, a, s] - 1.0) > _checks.ATOL) or np.any(R[s, a] != 0):
-                raise ValueError(
-                    f"terminal state {states[s]!r} must be absorbing with zero reward "
-                    "(P[s, a, s] = 1 and R[s, a] = 0 for every action)"
-                )
-        object.__setattr__(self, "P", P)
+        bad = allowed & ((np.abs(loops - 1.0) > _checks.ATOL) | (R != 0))
+        for s in np.flatnonzero(terminal & bad.any(axis=1)):
+            raise ValueError(
+                f"terminal state {states[s]!r} must be absorbing with zero reward "
+                "(P[s, a, s] = 1 and R[s, a] = 0 for every action)"
+            )
+        self._store(P, csr)
         object.__setattr__(self, "R", R)
         object.__setattr__(self, "gamma", _checks.gamma_value(self.gamma))
         object.__setattr__(self, "_state_index", {s: i for i, s in enumerate(states)})
@@ -415,8 +694,7 @@ class MDP(_Labelled):
         from .policies import check_policy
 
         pi = check_policy(self, policy)
-        P_pi = np.einsum("sa,sat->st", pi, self.P)
-        R_pi = np.einsum("sa,sa->s", pi, self.R)
+        P_pi, R_pi = _policy_model(self, pi)
         return MRP(P_pi, R_pi, self.gamma, self.states)
 
     @classmethod
@@ -444,23 +722,27 @@ class MDP(_Labelled):
             raise TypeError(
                 "the env needs Discrete observation and action spaces"
             ) from None
-        P = np.zeros((S, A, S))
         R = np.zeros((S, A))
+        rows = []  # per (s, a): {s': P[s, a, s']}, summed in the table's order
         ends = np.zeros(S, dtype=bool)  # entered with terminated=True
-        edges = np.zeros((S, S), dtype=bool)  # s -> s' with probability > 0
-        steps = np.zeros((S, S), dtype=bool)  # ... and the episode goes on
+        edges = []  # (s, s') with probability > 0 ...
+        steps = []  # ... and the episode goes on
         for s in range(S):
             for a in range(A):
+                row = {}
                 for p, s1, r, done in _outcomes(table, s, a, S):
-                    P[s, a, s1] += p
+                    row[s1] = row.get(s1, 0.0) + p
                     R[s, a] += p * r
                     if p > 0:
-                        edges[s, s1] = True
-                        steps[s, s1] |= not done
+                        edges.append((s, s1))
+                        if not done:
+                            steps.append((s, s1))
                         ends[s1] |= bool(done)
+                rows.append(row)
         start = getattr(base, "initial_state_distrib", None)
         start = ~ends if start is None else _checks.real_array("start", start, (S,)) > 0
-        live = _reachable(steps & ~ends[:, None], start)
+        steps = [(s, s1) for s, s1 in steps if not ends[s]]
+        live = _reachable(_graph(steps, S), start)
         for s in np.flatnonzero(live & ~ends):
             for a in range(A):
                 for p, s1, _, done in table[s][a]:
@@ -469,12 +751,109 @@ class MDP(_Labelled):
                             f"state {s1} ends the episode on some transitions but not "
                             f"on (s={s}, a={a}); a terminal state cannot model that"
                         )
-        terminal = ends | (_reachable(edges, ends) & ~live)
+        terminal = ends | (_reachable(_graph(edges, S), ends) & ~live)
         for s in np.flatnonzero(terminal):
-            P[s] = 0.0
-            P[s, :, s] = 1.0
+            for a in range(A):
+                rows[s * A + a] = {int(s): 1.0}
             R[s] = 0.0
-        return cls(P, R, gamma, terminal=terminal)
+        counts = np.array([len(row) for row in rows])
+        indptr = np.zeros(S * A + 1, dtype=np.int64)
+        np.cumsum(counts, out=indptr[1:])
+        indices = np.array([s1 for row in rows for s1 in sorted(row)], dtype=np.int64)
+        data = np.array([row[s1] for row in rows for s1 in sorted(row)], dtype=float)
+        csr = _CSR.build(indptr, indices, data, (S * A, S))
+        return cls(_Sparse(csr), R, gamma, terminal=terminal)
+
+
+class _Sparse(NamedTuple):
+    """Already-canonical CSR arrays handed to a model's constructor (internal)."""
+
+    csr: _CSR
+
+
+def _mdp_transitions(value):
+    """An MDP's ``P`` as ``(dense or None, _CSR or None, S, A)``, shape-checked."""
+    if isinstance(value, _Sparse):
+        csr = value.csr
+        return None, csr, csr.shape[1], csr.shape[0] // csr.shape[1]
+    if isinstance(value, list | tuple) and value and all(map(_checks.is_sparse, value)):
+        import scipy.sparse as sp
+
+        A = len(value)
+        shapes = {tuple(m.shape) for m in value}
+        if len(shapes) != 1 or len(next(iter(shapes))) != 2:
+            raise ValueError(
+                f"P as a list of per-action matrices needs {A} matrices of one shape "
+                f"(S, S), got shapes {sorted(shapes)}"
+            )
+        ((S, S2),) = shapes
+        if S != S2 or S == 0:
+            raise ValueError(
+                f"each per-action P[a] must be square (S, S), got {(S, S2)}"
+            )
+        stacked = sp.vstack(value, format="csr")  # row a*S + s
+        order = (np.arange(S)[:, None] + S * np.arange(A)[None, :]).ravel()
+        return None, _CSR.from_scipy("P", stacked[order], (S * A, S)), S, A
+    if _checks.is_sparse(value):
+        if value.ndim != 2 or value.shape[1] == 0 or value.shape[0] % value.shape[1]:
+            raise ValueError(
+                "a sparse P must have shape (S*A, S), row s*A + a being P[s, a]; "
+                f"got {value.shape}"
+            )
+        S = value.shape[1]
+        return None, _CSR.from_scipy("P", value, value.shape), S, value.shape[0] // S
+    P = _checks.square_ndim("P", value, 3)
+    S, A, S2 = P.shape
+    if S != S2:
+        raise ValueError(f"P must have shape (S, A, S), got {P.shape}")
+    return P, None, S, A
+
+
+def _mdp_rewards(value, S, A, P, csr) -> np.ndarray:
+    """``R[s, a]``, from (S, A), or the expectation of r(s, a, s') (S, A, S)."""
+    if _checks.is_sparse(value):
+        r = _CSR.from_scipy("R", value, (S * A, S)).scipy()
+    else:
+        r = _checks.real_array("R", value)
+        if r.shape == (S, A):
+            return r
+        if r.shape != (S, A, S):
+            raise ValueError(
+                f"R must have shape {(S, A)}, got {r.shape} (or give r(s, a, s') "
+                f"with shape {(S, A, S)})"
+            )
+        r = r.reshape(S * A, S)
+    if csr is None:
+        csr = _CSR.from_dense(P.reshape(S * A, S))
+    r_sa = np.asarray(r[csr.rows(), csr.indices], dtype=float).ravel()
+    R = csr.row_sums(csr.data * r_sa)
+    R = R.reshape(S, A)
+    R.flags.writeable = False
+    return R
+
+
+def _policy_model(mdp: MDP, pi: np.ndarray):
+    """``(P_pi, R_pi)`` of a checked policy: dense arrays for small models (the
+    textbook einsum), a scipy.sparse CSR ``P_pi`` for big ones."""
+    R_pi = np.einsum("sa,sa->s", pi, mdp.R)
+    if mdp._dense_kernel:
+        return np.einsum("sa,sat->st", pi, mdp.P), R_pi
+    return _policy_csr(mdp, pi).scipy(), R_pi
+
+
+def _policy_csr(mdp: MDP, pi: np.ndarray) -> _CSR:
+    """``P_pi = sum_a pi(a|s) P[s, a]`` as CSR arrays (big models)."""
+    S, A = mdp.n_states, mdp.n_actions
+    s, a = np.nonzero(pi)
+    if len(s) == S:  # deterministic: one row of P_sa per state
+        out = mdp._csr.select_rows(s * A + a)
+        return out
+    import scipy.sparse as sp
+
+    weights = sp.csr_array((pi[s, a], (s, s * A + a)), shape=(S, S * A))
+    P_pi = (weights @ mdp.P_sa).tocsr()
+    P_pi.sum_duplicates()
+    return _CSR.build(P_pi.indptr, P_pi.indices, P_pi.data, (S, S))
 
 
 def _outcomes(table, s: int, a: int, S: int) -> list:
@@ -483,23 +862,60 @@ def _outcomes(table, s: int, a: int, S: int) -> list:
         outcomes = list(table[s][a])
     except (KeyError, IndexError, TypeError):
         raise ValueError(f"env.unwrapped.P has no entry P[{s}][{a}]") from None
+    where = f"env.unwrapped.P[{s}][{a}]"
     for outcome in outcomes:
-        if len(outcome) != 4 or not 0 <= outcome[1] < S:
+        if not isinstance(outcome, tuple | list) or len(outcome) != 4:
             raise ValueError(
-                f"env.unwrapped.P[{s}][{a}] has {outcome!r}; expected tuples "
+                f"{where} has {outcome!r}; expected tuples (p, s', r, terminated)"
+            )
+        p, s1, r, _ = outcome
+        for name, x in (("probability p", p), ("reward r", r)):
+            if (
+                _checks._not_a_number(x)
+                or not isinstance(x, Real)
+                or not np.isfinite(x)
+            ):
+                raise TypeError(
+                    f"{where} has {outcome!r}; its {name} must be a finite real "
+                    f"number, got {x!r}"
+                )
+        if (
+            isinstance(s1, bool | np.bool_)
+            or not isinstance(s1, Integral)
+            or not 0 <= s1 < S
+        ):
+            raise ValueError(
+                f"{where} has {outcome!r}; expected tuples "
                 f"(p, s', r, terminated) with 0 <= s' < {S}"
             )
     return outcomes
 
 
-def _reachable(edges: np.ndarray, seeds: np.ndarray) -> np.ndarray:
-    """Mask of the states reachable from ``seeds`` along ``edges[s, s']``."""
+def _graph(edges: list, n: int) -> _CSR:
+    """The directed graph of ``(s, s')`` pairs as CSR arrays."""
+    pairs = np.array(edges, dtype=np.int64).reshape(-1, 2)
+    order = np.lexsort((pairs[:, 1], pairs[:, 0]))
+    pairs = pairs[order]
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(pairs[:, 0], minlength=n), out=indptr[1:])
+    return _CSR.build(indptr, pairs[:, 1], np.ones(len(pairs)), (n, n))
+
+
+def _reachable(graph: _CSR, seeds: np.ndarray) -> np.ndarray:
+    """Mask of the states reachable from ``seeds`` along the entries of ``graph``
+    (``graph[s, s'] != 0`` is an edge); breadth first, one numpy step per layer."""
     reach = np.array(seeds, dtype=bool)
-    while True:
-        new = reach | edges[reach].any(axis=0)
-        if (new == reach).all():
-            return reach
-        reach = new
+    frontier = np.flatnonzero(reach)
+    indptr, indices = graph.indptr, graph.indices
+    while frontier.size:
+        lo, hi = indptr[frontier], indptr[frontier + 1]
+        counts = hi - lo
+        start = np.repeat(lo - np.cumsum(counts) + counts, counts)
+        nxt = indices[start + np.arange(counts.sum())]
+        nxt = np.unique(nxt[~reach[nxt]])
+        reach[nxt] = True
+        frontier = nxt
+    return reach
 
 
 def q_from_v(mdp: MDP, V) -> np.ndarray:
@@ -510,5 +926,14 @@ def q_from_v(mdp: MDP, V) -> np.ndarray:
     if not isinstance(mdp, MDP):
         raise TypeError(f"expected an MDP, got {type(mdp).__name__}")
     V = _checks.real_array("V", V, (mdp.n_states,))
-    Q = mdp.R + mdp.gamma * (mdp.P @ V)
+    return _q(mdp, V)
+
+
+def _q(mdp: MDP, V: np.ndarray) -> np.ndarray:
+    """:func:`q_from_v` without the checks (inside the algorithms)."""
+    if mdp._dense_kernel:
+        Q = mdp.R + mdp.gamma * (mdp.P @ V)
+    else:
+        PV = mdp._csr.matvec(V).reshape(mdp.n_states, mdp.n_actions)
+        Q = mdp.R + mdp.gamma * PV
     return np.where(mdp.allowed, Q, -np.inf)

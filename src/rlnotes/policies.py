@@ -67,6 +67,11 @@ def greedy_actions(mdp: MDP, Q) -> np.ndarray:
         raise ValueError(f"Q must have shape {shape}, got {Q.shape}")
     if not np.isfinite(Q[mdp.allowed]).all():
         raise ValueError("Q contains NaN or infinite values on available actions")
+    return _greedy_mask(mdp, Q)
+
+
+def _greedy_mask(mdp: MDP, Q: np.ndarray) -> np.ndarray:
+    """:func:`greedy_actions` without the checks, for a ``Q`` an algorithm made."""
     Q = np.where(mdp.allowed, Q, -np.inf)
     best = Q.max(axis=1, keepdims=True)
     tolerance = 1e-9 * max(1.0, np.abs(best).max())
