@@ -289,3 +289,217 @@ def test_theta_must_be_positive(theta):
 def test_dp_functions_need_an_mdp(call):
     with pytest.raises(TypeError, match="expected an MDP, got MRP"):
         call(examples.student_mrp())
+
+
+# --- sparse models: the same answers as dense ones -------------------------------
+
+
+def sparse_twin(mdp):
+    """The same MDP given as one scipy.sparse (S*A, S) matrix."""
+    import scipy.sparse as sp
+
+    S, A = mdp.n_states, mdp.n_actions
+    P = sp.csr_array(np.asarray(mdp.P).reshape(S * A, S))
+    return rl.MDP(
+        P, mdp.R, mdp.gamma, mdp.states, mdp.actions, mdp.terminal, mdp.allowed
+    )
+
+
+def gym_models():
+    return [
+        rl.MDP.from_gymnasium(gymnasium.make("FrozenLake-v1"), 0.99),
+        rl.MDP.from_gymnasium(gymnasium.make("CliffWalking-v1"), 1.0),
+        rl.MDP.from_gymnasium(gymnasium.make("Taxi-v4"), 0.9),
+    ]
+
+
+def assert_same_result(a, b, exact=True):
+    check = np.testing.assert_array_equal if exact else np.testing.assert_allclose
+    check(a.V, b.V)
+    check(a.Q, b.Q)
+    np.testing.assert_array_equal(a.policy, b.policy)
+
+
+@pytest.mark.parametrize("make", [*MDP_EXAMPLES, gym_models])
+def test_sparse_and_dense_input_give_identical_results(make):
+    models = make() if make is gym_models else [make()]
+    for mdp in models:
+        twin = sparse_twin(mdp)
+        np.testing.assert_array_equal(twin.P, mdp.P)
+        for solve in (dp.value_iteration, dp.policy_iteration):
+            assert_same_result(solve(mdp), solve(twin))
+
+
+@pytest.mark.parametrize("make", [*MDP_EXAMPLES, gym_models])
+def test_sparse_kernels_agree_with_dense_ones(make, monkeypatch):
+    # Force the CSR products and the sparse solve on these small models.
+    models = make() if make is gym_models else [make()]
+    dense = [(dp.value_iteration(m), dp.policy_iteration(m)) for m in models]
+    monkeypatch.setattr(rl.models, "DENSE_KERNEL_LIMIT", 0)
+    for mdp, (vi, pi) in zip(models, dense, strict=True):
+        twin = sparse_twin(mdp)
+        assert not twin._dense_kernel
+        for solve, expected in ((dp.value_iteration, vi), (dp.policy_iteration, pi)):
+            got = solve(twin)
+            np.testing.assert_allclose(got.V, expected.V, rtol=0, atol=1e-9)
+            finite = np.isfinite(expected.Q)
+            np.testing.assert_array_equal(np.isfinite(got.Q), finite)
+            np.testing.assert_allclose(got.Q[finite], expected.Q[finite], atol=1e-9)
+            np.testing.assert_array_equal(got.policy, expected.policy)
+
+
+def test_a_100x100_grid_is_built_and_solved_without_dense_arrays():
+    n = 100
+    rows = ["." * n] * (n - 1) + ["." * (n - 1) + "G"]
+    mdp = rl.grid.build(rows, step_reward=-1.0, terminals={"G": 0.0}, gamma=0.9)
+    assert mdp.P_sa.shape == (n * n * 4, n * n)
+    result = dp.value_iteration(mdp, theta=1e-6)
+    # Deterministic moves, -1 a step but 0 into the goal: with d the Manhattan
+    # distance to the goal, V*(r, c) = -(1 + 0.9 + ... + 0.9^(d-2)).
+    r, c = np.divmod(np.arange(n * n), n)
+    d = (n - 1 - r) + (n - 1 - c)
+    expected = np.where(d > 0, -(1 - 0.9 ** (d - 1.0)) / 0.1, 0.0)
+    np.testing.assert_allclose(result.V, expected, atol=1e-4)
+    with pytest.raises(ValueError, match="use mdp.P_sa"):
+        mdp.P  # noqa: B018  (4e8 entries: only the sparse form exists)
+    assert "P" not in vars(mdp) and "reward" not in vars(mdp)
+
+
+# --- modified policy iteration, Gauss-Seidel, the epsilon rule --------------------
+
+
+@pytest.mark.parametrize("make", MDP_EXAMPLES)
+def test_other_solvers_agree_with_exact_policy_iteration(make):
+    mdp = make()
+    exact = dp.policy_iteration(mdp)
+    for k in (0, 1, 5, 50):
+        mpi = dp.modified_policy_iteration(mdp, k, theta=1e-11)
+        np.testing.assert_allclose(mpi.V, exact.V, atol=1e-8)
+    gs = dp.value_iteration(mdp, theta=1e-11, in_place=True)
+    np.testing.assert_allclose(gs.V, exact.V, atol=1e-8)
+    assert gs.iterations <= dp.value_iteration(mdp, theta=1e-11).iterations
+    for result in (mpi, gs):
+        np.testing.assert_allclose(mdp.mrp(result.policy).values(), exact.V, atol=1e-8)
+
+
+def test_modified_policy_iteration_needs_fewer_improvements_with_larger_k():
+    mdp = examples.gridworld_5x5()
+    counts = [dp.modified_policy_iteration(mdp, k).iterations for k in (0, 2, 20)]
+    assert counts[0] == dp.value_iteration(mdp).iterations
+    assert counts[0] > counts[1] > counts[2]
+
+
+def test_gauss_seidel_sweeps_are_sequential():
+    # One in-place sweep of the random walk, from V = 0, moving right: E reaches
+    # R (+1), and no earlier state sees it within the same sweep; A..D stay 0.
+    mdp = examples.random_walk(gamma=0.9)
+    V = dp.value_iteration(mdp, max_sweeps=1, in_place=True).V
+    np.testing.assert_array_equal(V, [0, 0, 0, 0, 0, 1, 0])
+    V = dp.value_iteration(mdp, max_sweeps=2, in_place=True).V
+    np.testing.assert_allclose(V, [0, 0, 0, 0, 0.9, 1, 0])
+
+
+GUARANTEE_MODELS = [
+    lambda: examples.gridworld_5x5(0.9),
+    lambda: examples.russell_norvig_4x3(gamma=0.95),
+    lambda: examples.student_mdp(0.7),
+    lambda: rl.MDP.from_gymnasium(gymnasium.make("FrozenLake-v1"), 0.95),
+    lambda: rl.MDP.from_gymnasium(gymnasium.make("Taxi-v4"), 0.8),
+]
+
+
+@pytest.mark.parametrize("make", GUARANTEE_MODELS)
+@pytest.mark.parametrize("epsilon", [1.0, 0.1, 1e-3])
+def test_epsilon_rule_gives_an_epsilon_optimal_policy(make, epsilon):
+    mdp = make()
+    V_star = dp.policy_iteration(mdp).V
+    for result in (
+        dp.value_iteration(mdp, epsilon=epsilon),
+        dp.modified_policy_iteration(mdp, 3, epsilon=epsilon),
+    ):
+        V_pi = mdp.mrp(result.policy).values()  # exact value of the greedy policy
+        assert np.all(V_star - V_pi < epsilon)
+        assert np.max(np.abs(result.V - V_star)) < epsilon / 2
+    # The rule's threshold is epsilon (1 - gamma) / (2 gamma): it stops no later
+    # than theta equal to it and no earlier than a smaller theta.
+    g = mdp.gamma
+    n = dp.value_iteration(mdp, epsilon=epsilon).iterations
+    assert n == dp.value_iteration(mdp, theta=epsilon * (1 - g) / (2 * g)).iterations
+
+
+def test_epsilon_rule_input():
+    mdp = examples.gridworld_5x5()
+    with pytest.raises(ValueError, match="theta .* or epsilon .*, not both"):
+        dp.value_iteration(mdp, theta=1e-3, epsilon=0.1)
+    with pytest.raises(ValueError, match="epsilon must be > 0"):
+        dp.value_iteration(mdp, epsilon=0.0)
+    with pytest.raises(ValueError, match="needs gamma < 1"):
+        dp.value_iteration(examples.random_walk(), epsilon=0.1)
+    with pytest.raises(ValueError, match="synchronous sweeps"):
+        dp.value_iteration(mdp, epsilon=0.1, in_place=True)
+    # gamma = 0: one sweep is exact, V* = max_a R.
+    result = dp.value_iteration(examples.gridworld_5x5(0.0), epsilon=0.1)
+    assert result.iterations == 1
+
+
+def test_value_iteration_with_gamma_1_refuses_at_once_without_an_end(monkeypatch):
+    # Two states that swap forever and pay 1: no zero-reward absorbing state.
+    P = np.zeros((2, 1, 2))
+    P[0, 0, 1] = P[1, 0, 0] = 1.0
+    cycle = rl.MDP(P, [[1.0], [1.0]], 1.0, ["ping", "pong"])
+    for solve in (dp.value_iteration, lambda m: dp.modified_policy_iteration(m, 2)):
+        with pytest.raises(ValueError, match=r"gamma=1.*\['ping', 'pong'\] cannot"):
+            solve(cycle)
+    # A fixed number of sweeps is always defined.
+    np.testing.assert_array_equal(dp.value_iteration(cycle, max_sweeps=3).V, [3, 3])
+    # One state that can choose to leave for the end is fine.
+    P = np.zeros((2, 2, 2))
+    P[0, 0, 0] = P[0, 1, 1] = P[1, :, 1] = 1.0
+    ok = rl.MDP(P, [[1.0, 0.0], [0.0, 0.0]], 1.0, terminal=[False, True])
+    monkeypatch.setattr(rl.models, "SWEEP_LIMIT", 100)
+    with pytest.raises(ValueError, match="did not converge"):
+        dp.value_iteration(ok)  # ... but staying pays +1 forever: V diverges
+    ok_cost = rl.MDP(P, [[-1.0, 0.0], [0.0, 0.0]], 1.0, terminal=[False, True])
+    np.testing.assert_array_equal(dp.value_iteration(ok_cost).V, [0.0, 0.0])
+
+
+# --- behaviour only a notebook used to check (issue 10's surviving mutants) -------
+
+
+def chain_mdp(n):
+    """n states in a row, "stay" (0) or "right" (1); the last state is terminal
+    and entering it pays 1. From the uniform policy, policy iteration needs
+    ``policy_iteration(...).iterations`` evaluations."""
+    P = np.zeros((n, 2, n))
+    R = np.zeros((n, 2))
+    for s in range(n - 1):
+        P[s, 0, s] = 1.0
+        P[s, 1, s + 1] = 1.0
+    P[n - 1, :, n - 1] = 1.0
+    R[n - 2, 1] = 1.0
+    return rl.MDP(P, R, 0.9, terminal=np.arange(n) == n - 1)
+
+
+def test_policy_iteration_max_iterations_is_inclusive():
+    mdp = chain_mdp(6)
+    needed = dp.policy_iteration(mdp).iterations
+    assert needed >= 2
+    assert dp.policy_iteration(mdp, max_iterations=needed).iterations == needed
+    with pytest.raises(ValueError, match=f"did not stabilise in {needed - 1} steps"):
+        dp.policy_iteration(mdp, max_iterations=needed - 1)
+
+
+def test_proper_greedy_keeps_lowest_index_ties_when_discounted():
+    # Every reward is 0, so every action ties with Q* = 0. With gamma < 1 the
+    # greedy policy keeps the lowest index ("stay"); with gamma = 1 it is steered
+    # towards the terminal state ("right").
+    P = np.zeros((3, 2, 3))
+    for s in range(2):
+        P[s, 0, s] = 1.0
+        P[s, 1, s + 1] = 1.0
+    P[2, :, 2] = 1.0
+    terminal = np.array([False, False, True])
+    for gamma, action in ((0.9, 0), (1.0, 1)):
+        mdp = rl.MDP(P, np.zeros((3, 2)), gamma, terminal=terminal)
+        policy = dp.value_iteration(mdp).policy
+        np.testing.assert_array_equal(policy[:2].argmax(axis=1), [action, action])

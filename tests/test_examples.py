@@ -500,3 +500,87 @@ def test_grid_mdp_checks_its_reward_table():
         )
     with pytest.raises(TypeError, match="layout must be a GridLayout"):
         grid.GridMDP(mdp.P, mdp.R, 1.0, states=mdp.states, reward=mdp.reward)
+
+
+BUILD_CASES = [
+    (examples.GRIDWORLD_4X4_MAP, dict(step_reward=-1.0, terminals={"T": -1.0})),
+    (
+        examples.GRIDWORLD_5X5_MAP,
+        dict(teleports={"A": ("a", 10.0), "B": ("b", 5.0)}, off_grid_reward=-1.0),
+    ),
+    (
+        examples.RUSSELL_NORVIG_4X3_MAP,
+        dict(step_reward=-0.04, terminals={"+": 0.96, "-": -1.04}, slip=0.2),
+    ),
+    (examples.LECTURE_MAZE_MAP, dict(step_reward=-0.1, terminals={"G": 1.0})),
+    (examples.ASSIGNMENT_MAP, dict(terminals={"G": 1.0, "X": -1.0})),
+    (
+        examples.WINDY_GRIDWORLD_MAP,
+        dict(
+            step_reward=-1.0, terminals={"G": -1.0}, wind=examples.WINDY_GRIDWORLD_WIND
+        ),
+    ),
+    (
+        "S.#.\n....\n.+.-",
+        dict(
+            terminals={"+": 1.0, "-": -1.0},
+            slip=0.5,
+            wind=(0, 1, 2, 1),
+            off_grid_reward=-2.0,
+            step_reward=-0.5,
+        ),
+    ),
+    ("S..\n.#.\n..+", dict(terminals={"+": 1.0}, slip=1.0, step_reward=-0.3)),
+]
+
+
+@pytest.mark.parametrize(("text_map", "kwargs"), BUILD_CASES)
+def test_vectorised_build_equals_the_outcomes_loop(text_map, kwargs):
+    # outcomes() is the grid dynamics one cell at a time (rules 1-5); build()
+    # computes every cell at once, and must give exactly the same numbers.
+    mdp = grid.build(text_map, **kwargs)
+    layout = grid.parse(
+        text_map,
+        terminals=kwargs.get("terminals"),
+        teleports=kwargs.get("teleports"),
+        wind=kwargs.get("wind"),
+    )
+    rules = {
+        k: kwargs[k] for k in ("step_reward", "off_grid_reward", "slip") if k in kwargs
+    }
+    S, A = mdp.n_states, mdp.n_actions
+    P, R, total = np.zeros((S, A, S)), np.zeros((S, A)), np.zeros((S, A, S))
+    index = {cell: i for i, cell in enumerate(mdp.states)}
+    for s, cell in enumerate(mdp.states):
+        if mdp.terminal[s]:
+            P[s, :, s] = 1.0
+            continue
+        for a, action in enumerate(grid.ACTIONS):
+            for p, nxt, r in grid.outcomes(layout, cell, action, **rules):
+                P[s, a, index[nxt]] += p
+                R[s, a] += p * r
+                total[s, a, index[nxt]] += p * r
+    np.testing.assert_array_equal(mdp.P, P)
+    np.testing.assert_array_equal(mdp.R, R)
+    reward = np.divide(total, P, out=np.zeros_like(P), where=P > 0)
+    np.testing.assert_array_equal(mdp.reward, reward)
+
+
+def test_env_samples_a_big_grid_from_its_sparse_rows():
+    n = 60
+    mdp = grid.build(
+        ["S" + "." * (n - 1)] + ["." * n] * (n - 2) + ["." * (n - 1) + "G"],
+        step_reward=-1.0,
+        terminals={"G": 0.0},
+        slip=0.2,
+    )
+    env = rl.envs.GridWorldEnv(mdp, observation="index")
+    s, _ = env.reset(seed=0)
+    counts = {}
+    for _ in range(3000):
+        env.s = mdp.index((5, 5))
+        s1, r, *_, info = env.step(2)  # right: 0.8 right, 0.1 up, 0.1 down
+        counts[mdp.states[s1]] = counts.get(mdp.states[s1], 0) + 1
+        assert r == -1.0 and info["prob"] in (0.8, 0.1)
+    assert set(counts) == {(5, 6), (4, 5), (6, 5)}
+    assert abs(counts[(5, 6)] / 3000 - 0.8) < 0.03

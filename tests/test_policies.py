@@ -138,3 +138,16 @@ def test_greedy_actions_marks_every_tie_within_rounding_and_skips_unavailable():
     assert mask.tolist() == [[True, True, False], [True, False, False]]
     with pytest.raises(TypeError, match="expected an MDP"):
         greedy_from_q("not an MDP", Q)
+
+
+def test_greedy_tie_tolerance_is_relative_to_the_largest_value():
+    # 1e-9 relative to max(1, |best|): at the scale 1e6 a gap of 1e-4 is a
+    # rounding error (tie), a gap of 1e-2 is not; at scale 1, 1e-4 is a real gap.
+    mdp = corridor_mdp()
+    for scale, gap, tie in ((1e6, 1e-4, True), (1e6, 1e-2, False), (1.0, 1e-4, False)):
+        Q = np.array([[scale, scale - gap, scale - 2], [0.0, 0.0, 0.0], [0.0] * 3])
+        mask = greedy_actions(mdp, Q)
+        assert mask[0].tolist() == [True, tie, False]
+    # Below the absolute floor of 1e-9 everything within 1e-9 ties.
+    Q = np.array([[1e-12, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0] * 3])
+    assert greedy_actions(mdp, Q)[0].all()

@@ -547,3 +547,170 @@ def test_from_gymnasium_bad_tables():
     table = {0: {0: [(1.0, 0, 0.0, False)]}, 1: {0: [(1.0, 1, 0.0, False)]}}
     with pytest.raises(ValueError, match=r"gamma must be in \[0, 1\]"):
         rl.MDP.from_gymnasium(FakeEnv(table), 2.0)
+
+
+# --------------------------------------------------------------------------------
+# No silent coercion: strings, bools and complex numbers are refused
+
+
+@pytest.mark.parametrize(
+    ("P", "match"),
+    [
+        ([["1", "0"], ["0", "1"]], r"P must be an array of numbers, got a string '1'"),
+        ([[True, False], [False, True]], r"P must be .* got a bool True at P\[0, 0\]"),
+        (np.eye(2, dtype=bool), r"P must be an array of real numbers, got bools"),
+        (np.eye(2) + 0j, r"P must be an array of real numbers, got complex"),
+        ([[1 + 0j, 0], [0, 1]], r"got a complex number \(1\+0j\) at P\[0, 0\]"),
+        (
+            np.array([["1", "0"], ["0", "1"]]),
+            "P must be an array of real numbers, got str",
+        ),
+        (np.array([[1.0, "0"], [0, 1]], dtype=object), r"a string '0' at P\[0, 1\]"),
+        ([[0.5, 0.5], [np.True_, 0.0]], r"a bool np\.True_ at P\[1, 0\]"),
+    ],
+)
+def test_numeric_input_is_never_coerced(P, match):
+    with pytest.raises(TypeError, match=match):
+        rl.MarkovChain(P)
+    with pytest.raises(TypeError, match=match):
+        rl.MRP(P, [0.0, 0.0], 0.9)
+
+
+def test_rewards_values_and_policies_refuse_strings_bools_and_complex():
+    with pytest.raises(TypeError, match=r"R must be .* got a string '1'"):
+        rl.MRP(GOOD_P, ["1", "0"], 0.9)
+    with pytest.raises(
+        TypeError, match="R must be an array of real numbers, got bools"
+    ):
+        rl.MRP(GOOD_P, np.array([True, False]), 0.9)
+    with pytest.raises(TypeError, match=r"R must be .* got a complex number"):
+        rl.MDP(mdp_P(), [[1j, 0], [0, 0]], 0.9)
+    with pytest.raises(TypeError, match=r"V must be .* got a bool True at V\[0\]"):
+        mrp().backup([True, 0.0])
+    with pytest.raises(TypeError, match=r"V must be .* got a string"):
+        rl.q_from_v(mdp(), ["0", "0"])
+    with pytest.raises(TypeError, match=r"policy must be .* got a string"):
+        rl.check_policy(mdp(), [["1", "0"], ["1", "0"]])
+    with pytest.raises(TypeError, match="rewards must be an array of real numbers"):
+        rl.discounted_return(np.array([1 + 0j]), 0.9)
+    with pytest.raises(TypeError, match="gamma must be a real number, got str"):
+        rl.MDP(mdp_P(), np.zeros((2, 2)), "1")
+
+
+# --------------------------------------------------------------------------------
+# Sparse input
+
+
+def sparse(P):
+    import scipy.sparse as sp
+
+    return sp.csr_array(np.asarray(P, dtype=float))
+
+
+@pytest.mark.parametrize(
+    ("P", "error", "match"),
+    [
+        ([[0.5, 0.5], [0.4, 0.599]], ValueError, r"P row 'B' sums to 0\.999, not 1"),
+        ([[0.0, 0.0], [0.0, 1.0]], ValueError, r"P row 'A' sums to 0, not 1"),
+        ([[1.2, -0.2], [0, 1]], ValueError, r"P row 'A' has a negative probability"),
+        ([[math.nan, 1.0], [0, 1]], ValueError, r"P contains NaN .*P\[0, 0\]"),
+        ([[0.5, 0.5, 0.0], [0, 1, 0]], ValueError, r"P must be square \(S, S\)"),
+    ],
+)
+def test_bad_sparse_transition_matrix(P, error, match):
+    with pytest.raises(error, match=match):
+        rl.MarkovChain(sparse(P), AB if np.shape(P) == (2, 2) else None)
+
+
+def test_bad_sparse_dtype():
+    import scipy.sparse as sp
+
+    with pytest.raises(TypeError, match="P must hold real numbers.*bool"):
+        rl.MarkovChain(sp.csr_array(np.eye(2, dtype=bool)))
+    with pytest.raises(TypeError, match="P must hold real numbers.*complex"):
+        rl.MarkovChain(sp.csr_array(np.eye(2) + 0j))
+
+
+def test_bad_sparse_mdp_P():
+    import scipy.sparse as sp
+
+    P = mdp_P().reshape(4, 2)  # row s*A + a
+    P[1] = [0.3, 0.6]  # (s='A', a='go')
+    with pytest.raises(
+        ValueError, match=r"P row \(s='A', a='go'\) sums to 0\.9, not 1"
+    ):
+        rl.MDP(sparse(P), np.zeros((2, 2)), 0.9, AB, ["stay", "go"])
+    P[1] = [1.1, -0.1]
+    with pytest.raises(ValueError, match=r"row \(s='A', a='go'\) has a negative prob"):
+        rl.MDP(sparse(P), np.zeros((2, 2)), 0.9, AB, ["stay", "go"])
+    with pytest.raises(ValueError, match=r"a sparse P must have shape \(S\*A, S\)"):
+        rl.MDP(sparse(np.ones((3, 2)) / 2), np.zeros((2, 2)), 0.9)
+    with pytest.raises(ValueError, match=r"R must have shape \(2, 2\), got \(3,\)"):
+        rl.MDP(sparse(mdp_P().reshape(4, 2)), np.zeros(3), 0.9)
+    per_action = [sp.csr_array(np.eye(2)), sp.csr_array(np.eye(3))]
+    with pytest.raises(ValueError, match="matrices of one shape"):
+        rl.MDP(per_action, np.zeros((2, 2)), 0.9)
+    per_action = [sp.csr_array(np.ones((2, 3)) / 3)] * 2
+    with pytest.raises(ValueError, match=r"must be square \(S, S\), got \(2, 3\)"):
+        rl.MDP(per_action, np.zeros((2, 2)), 0.9)
+    allowed = np.array([[False, True], [True, True]])
+    with pytest.raises(ValueError, match="action 'stay' is not allowed in state 'A'"):
+        rl.MDP(
+            sparse(mdp_P().reshape(4, 2)),
+            np.zeros((2, 2)),
+            0.9,
+            AB,
+            ["stay", "go"],
+            allowed=allowed,
+        )
+
+
+def test_sparse_mdp_forms_are_one_model():
+    import scipy.sparse as sp
+
+    dense = mdp()
+    rows = sparse(mdp_P().reshape(4, 2))
+    per_action = [sp.csr_array(mdp_P()[:, a]) for a in range(2)]
+    for P in (rows, per_action):
+        m = rl.MDP(P, dense.R, 0.9, AB, ["stay", "go"], [False, True])
+        np.testing.assert_array_equal(m.P, dense.P)
+        assert (m.P_sa != dense.P_sa).nnz == 0
+        assert m.P_sa.shape == (4, 2)
+    # A reward r(s, a, s') is stored as its expectation R[s, a].
+    r = np.zeros((2, 2, 2))
+    r[0, 0, 0], r[0, 1, 1] = 1.0, 5.0
+    np.testing.assert_array_equal(rl.MDP(mdp_P(), r, 0.9).R, dense.R)
+    np.testing.assert_array_equal(rl.MDP(rows, sparse(r.reshape(4, 2)), 0.9).R, dense.R)
+
+
+def test_dense_view_of_a_big_sparse_model_says_what_to_use(monkeypatch):
+    monkeypatch.setattr(rl.models, "DENSE_LIMIT", 4)
+    chain = rl.MarkovChain(sparse(np.eye(3)))
+    with pytest.raises(ValueError, match=r"shape \(3, 3\).*use chain\.P_csr"):
+        chain.P  # noqa: B018
+    np.testing.assert_array_equal(chain.absorbing(), [True] * 3)
+    assert chain.sample(0, 2, seed=0) == [0, 0, 0]
+    m = rl.MDP(sparse(mdp_P().reshape(4, 2)), np.zeros((2, 2)), 0.9)
+    with pytest.raises(ValueError, match=r"use mdp\.P_sa"):
+        m.P  # noqa: B018
+
+
+# --------------------------------------------------------------------------------
+# from_gymnasium: bad entries of the table are named
+
+
+@pytest.mark.parametrize(
+    ("outcome", "error", "match"),
+    [
+        (("1.0", 0, 0.0, False), TypeError, r"P\[0\]\[0\] has .*probability p must"),
+        ((None, 0, 0.0, False), TypeError, r"env\.unwrapped\.P\[0\]\[0\] has \(None"),
+        ((True, 0, 0.0, False), TypeError, r"P\[0\]\[0\] has .*probability p must"),
+        ((1.0, 0, "r", False), TypeError, r"P\[0\]\[0\] has .*reward r must"),
+        ((1.0, "0", 0.0, False), ValueError, r"P\[0\]\[0\] has \(1\.0, '0'"),
+        ((1.0, 0, 0.0), ValueError, r"P\[0\]\[0\] has \(1\.0, 0, 0\.0\); expected"),
+    ],
+)
+def test_from_gymnasium_names_a_bad_entry(outcome, error, match):
+    table = {0: {0: [outcome]}, 1: {0: [(1.0, 1, 0.0, False)]}}
+    with pytest.raises(error, match=match):
+        rl.MDP.from_gymnasium(FakeEnv(table), 0.9)

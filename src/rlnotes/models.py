@@ -160,6 +160,7 @@ class _Stored:
     first use (frozen dataclasses cache them with ``object.__setattr__``)."""
 
     _SPARSE = "P_csr"
+    _ROLE = "chain"
 
     def _dense_shape(self) -> tuple:
         return (self.n_states, self.n_states)
@@ -185,7 +186,7 @@ class _Stored:
         shape = self._dense_shape()
         size = int(np.prod(shape, dtype=np.int64))
         if size > DENSE_LIMIT:
-            sparse = f"{type(self).__name__.lower()}.{type(self)._SPARSE}"
+            sparse = f"{type(self)._ROLE}.{type(self)._SPARSE}"
             raise ValueError(
                 f"P would be a dense array of shape {shape} ({size:.3g} entries, "
                 f"{8 * size / 1e9:.3g} GB), above DENSE_LIMIT={DENSE_LIMIT:g}; this "
@@ -438,6 +439,8 @@ class MRP(_Stored, _Labelled):
             self, "_state_index", {s: i for i, s in enumerate(self.states)}
         )
 
+    _ROLE = "mrp"
+
     def __repr__(self) -> str:
         return f"MRP(states={self.states!r}, gamma={self.gamma})"
 
@@ -604,6 +607,7 @@ class MDP(_Stored, _Labelled):
     _action_index: dict = field(init=False)
 
     _SPARSE = "P_sa"
+    _ROLE = "mdp"
 
     def _dense_shape(self) -> tuple:
         return (self.n_states, self.n_actions, self.n_states)
