@@ -38,7 +38,7 @@ EXECUTE_CMD = $(BIN)/jupyter nbconvert --to notebook --execute --inplace \
 	--ExecutePreprocessor.record_timing=False
 
 .PHONY: venv env web-assets book html slides slides-pdf test lint unit nbval \
-	book-strict browser execute clean distclean lock
+	book-strict browser execute clean distclean lock bench
 
 ## Environment ---------------------------------------------------------------
 
@@ -117,6 +117,20 @@ book-strict: $(STAMP) $(NODE_STAMP)
 # $(BUILD)/screenshots/.
 browser: $(STAMP)
 	$(BIN)/pytest tests/browser
+
+## Benchmarks ----------------------------------------------------------------
+
+# rlnotes against pymdptoolbox, QuantEcon and the floor, side by side (not part of
+# `make test`); installs the bench-only peers of requirements-bench.lock into
+# .venv on first use and writes benchmarks/results.md (the README's table).
+BENCH_STAMP := $(VENV)/.bench-installed
+
+$(BENCH_STAMP): requirements-bench.lock | $(STAMP)
+	$(BIN)/python -m pip install -q -r requirements-bench.lock
+	touch $@
+
+bench: $(STAMP) $(BENCH_STAMP)
+	$(BIN)/python benchmarks/run.py $(BENCH_FLAGS)
 
 ## Maintenance ---------------------------------------------------------------
 

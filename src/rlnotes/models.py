@@ -42,7 +42,7 @@ SWEEP_LIMIT = 1_000_000
 #: Largest dense transition array (entries) a model keeps or builds as ``P``.
 DENSE_LIMIT = 20_000_000
 #: Up to this many dense entries the algorithms use dense numpy products.
-DENSE_KERNEL_LIMIT = 250_000
+DENSE_KERNEL_LIMIT = 50_000
 #: Up to this many states an exact sparse evaluation uses a direct solve
 #: (SuperLU); above it, warm-started BiCGSTAB.
 DIRECT_SOLVE_LIMIT = 200_000
