@@ -40,12 +40,20 @@ HERE = Path(__file__).resolve().parent
 GAMMA = 0.95
 TOL = 1e-8
 #: A peer whose single run takes longer than this (s) is not repeated.
-BUDGET = 120.0
-#: Cases a peer is not run on, with the reason shown in the table.
+BUDGET = 30.0
+#: Cases a peer is not run on, with the reason shown in the table. pymdptoolbox
+#: loops over the actions with scipy.sparse products and checks its input in
+#: Python: a first full run measured 788 s for forest S=1e4 on this machine.
+_SLOW = "not run: > 10 min here (788 s measured for forest S=10000)"
 SKIP = {
-    ("pymdptoolbox", "random sparse S=100000 (<= 5 successors), VI"): (
-        "not run: 128 s at S=5000 here, linear in S"
-    ),
+    ("pymdptoolbox", case): _SLOW
+    for case in (
+        "forest S=10000, VI",
+        "random sparse S=10000 (<= 5 successors), VI",
+        "random sparse S=100000 (<= 5 successors), VI",
+        "100x100 grid via rl.grid.build (S=10000), build + VI",
+        "300x300 grid via rl.grid.build (S=90000), build + VI",
+    )
 }
 
 
@@ -301,9 +309,12 @@ def run_grid_cases(repeats: int, quick: bool) -> list[dict]:
             "quantecon": quantecon_solver(P, R, "vi"),
             "floor": floor_vi(P, R, int(sweeps)),
         }
-        result = measure(runs, repeats)
+        case = f"{n}x{n} grid via rl.grid.build (S={n * n}), build + VI"
+        skipped = {k: SKIP[k, case] for k in runs if (k, case) in SKIP}
+        result = measure({k: v for k, v in runs.items() if k not in skipped}, repeats)
+        result.update(skipped)
         result.update(
-            case=f"{n}x{n} grid via rl.grid.build (S={n * n}), build + VI",
+            case=case,
             rlnotes=total,
             iterations=int(sweeps),
             note=f"build {built:.2f} s, peak RSS {rss_kb / 1024:.0f} MB",
