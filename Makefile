@@ -39,7 +39,7 @@ JOBS ?= auto
 XDIST := -n $(JOBS) --dist loadfile
 
 .PHONY: venv env web-assets book html slides slides-pdf test lint unit nbval \
-	book-strict browser execute clean distclean lock book-pdf lab
+	book-strict browser execute clean distclean lock book-pdf lab bench mutate
 
 ## Environment ---------------------------------------------------------------
 
@@ -141,6 +141,20 @@ browser: $(STAMP)
 LAB_FLAGS ?=
 lab: $(STAMP)
 	$(BIN)/python scripts/lab.py $(LAB_FLAGS)
+
+## Benchmarks ----------------------------------------------------------------
+
+# rlnotes against pymdptoolbox, QuantEcon and the floor, side by side (not part of
+# `make test`); installs the bench-only peers of requirements-bench.lock into
+# .venv on first use and writes benchmarks/results.md (the README's table).
+BENCH_STAMP := $(VENV)/.bench-installed
+
+$(BENCH_STAMP): requirements-bench.lock | $(STAMP)
+	$(BIN)/python -m pip install -q -r requirements-bench.lock
+	touch $@
+
+bench: $(STAMP) $(BENCH_STAMP)
+	$(BIN)/python benchmarks/run.py $(BENCH_FLAGS)
 
 ## Maintenance ---------------------------------------------------------------
 
