@@ -6,25 +6,31 @@
 to it, so the decks work from ``file://`` and on GitHub Pages.
 
 ``python scripts/slides.py pdf`` prints each deck (reveal's ``?print-pdf``
-view, headless Chromium) to ``_build/html/slides/NAME.pdf``. Without Chromium
-it says so and skips, unless ``RLNOTES_REQUIRE_BROWSER=1``.
+view, headless Chromium) to ``_build/html/slides/NAME.pdf``, and a notes
+handout (each slide followed by its speaker notes, reveal's ``showNotes``)
+to ``_build/html/slides/NAME-notes.pdf``. Without Chromium it says so and
+skips, unless ``RLNOTES_REQUIRE_BROWSER=1``.
 """
 
 from __future__ import annotations
 
 import argparse
 import copy
+import html
 import os
+import re
 import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import nbformat
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import myst_slides  # noqa: E402
+import numbering  # noqa: E402
 import web_assets  # noqa: E402
 
 import browser  # noqa: E402
@@ -62,6 +68,16 @@ class Deck:
     def pdf(self) -> str:
         """The PDF handout, relative to the HTML root."""
         return f"{SLIDES_SUBDIR}/{self.name}.pdf"
+
+    @property
+    def notes_pdf(self) -> str:
+        """The notes handout (slides with their speaker notes), relative to the root."""
+        return f"{SLIDES_SUBDIR}/{self.name}-notes.pdf"
+
+    @property
+    def chapter(self) -> int:
+        """The chapter number, from the file prefix (contract 1)."""
+        return numbering.chapter_number(self.notebook)
 
 
 def toc_docnames(toc_path: Path = ROOT / "_toc.yml") -> list[str]:
@@ -119,25 +135,41 @@ def mathjax_config(root: Path = ROOT) -> dict:
     return mj
 
 
-def references(found: list[Deck], root: Path = ROOT) -> myst_slides.References:
-    """Citations (from the book's BibTeX files) and directive labels of all decks."""
-    import nbformat
+def book_config(root: Path = ROOT) -> dict:
+    """The book's ``_config.yml``."""
+    return yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
 
-    config = yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
-    refs = myst_slides.References()
-    for bib in config.get("bibtex_bibfiles") or []:
-        refs.citations.update(myst_slides.read_bibtex(root / bib))
-    for deck in found:
-        nb = nbformat.read(deck.notebook, as_version=4)
-        for cell in nb.cells:
-            if cell.cell_type == "markdown":
-                refs.labels.update(myst_slides.directive_labels(cell.source))
-    return refs
+
+def references(found: list[Deck], root: Path = ROOT) -> myst_slides.References:
+    """Citations (the book's BibTeX files and style) and the labels of all decks."""
+    config = book_config(root)
+    sphinx = (config.get("sphinx") or {}).get("config") or {}
+    bibfiles = [root / bib for bib in config.get("bibtex_bibfiles") or []]
+    citations = None
+    if bibfiles:
+        style = sphinx.get("bibtex_reference_style", "label")
+        citations = myst_slides.Citations(bibfiles, style)
+    return myst_slides.References.from_notebooks(
+        [deck.notebook for deck in found], citations
+    )
+
+
+def lecture_credit(config: dict) -> str:
+    """The lecture the book is based on, as ``_config.yml``'s author names it."""
+    author = str(config.get("author") or "")
+    match = re.search(r"\b(Based on .+?)\.?$", author)
+    if not match:
+        raise ValueError(
+            f"_config.yml's author {author!r} does not name the lecture"
+            " ('Based on ...')"
+        )
+    return match.group(1)
 
 
 def exporter(refs: myst_slides.References):
     """nbconvert's SlidesExporter on the rlnotes template, offline assets."""
     from nbconvert.exporters import SlidesExporter
+    from nbconvert.exporters.slides import _RevealMetadataPreprocessor
     from traitlets.config import Config
 
     c = Config()
@@ -159,7 +191,16 @@ def exporter(refs: myst_slides.References):
     c.TemplateExporter.exclude_input_prompt = True
     c.TemplateExporter.exclude_output_prompt = True
     slides = SlidesExporter(config=c)
-    slides.register_preprocessor(myst_slides.MystToMarkdown(refs), enabled=True)
+    # The deck rewrite changes slide types, so it runs before nbconvert's reveal
+    # metadata step: take that step out of the template's list, add it after.
+    slides._preprocessors = [
+        p
+        for p in slides._preprocessors
+        if not isinstance(p, _RevealMetadataPreprocessor)
+    ]
+    slides.register_preprocessor(myst_slides.DeckPreprocessor(refs), enabled=True)
+    slides.register_preprocessor(_RevealMetadataPreprocessor(), enabled=True)
+    slides.register_preprocessor(myst_slides.OneSectionPerSlide(), enabled=True)
     return slides
 
 
@@ -170,30 +211,85 @@ def build(html_dir: Path = HTML_DIR) -> list[Path]:
     web_assets.vendor_reveal(out_dir / "assets")
     component = web_assets.vendor_mathjax(html_dir / "_static")
     mj = mathjax_config()
+    config = book_config()
     found = decks()
     slides = exporter(references(found))
     written = []
     for deck in found:
         target = html_dir / deck.deck
+        chapter_url = os.path.relpath(html_dir / deck.page, out_dir).replace(
+            os.sep, "/"
+        )
+        title = myst_slides.chapter_title(nbformat.read(deck.notebook, 4).cells)
+        title_slide = myst_slides.TitleSlide(
+            course=str(config.get("title", "")),
+            chapter=deck.chapter,
+            title=title,
+            credit=lecture_credit(config),
+            chapter_url=chapter_url,
+            pdf_url=Path(deck.pdf).name,
+            notes_url=Path(deck.notes_pdf).name,
+        )
         resources = {
             "rlnotes": {
                 "reveal_url": "assets/reveal.js",
                 "mathjax_url": os.path.relpath(component, out_dir).replace(os.sep, "/"),
                 "mathjax_config": mj,
-                "chapter_url": os.path.relpath(html_dir / deck.page, out_dir).replace(
-                    os.sep, "/"
-                ),
-                "pdf_url": Path(deck.pdf).name,
+                "chapter_url": chapter_url,
+                "pdf_url": title_slide.pdf_url,
+                "notes_url": title_slide.notes_url,
+                "chapter": deck.chapter,
+                "title_slide": title_slide,
             },
             "metadata": {"path": str(deck.notebook.parent)},
         }
         body, _ = slides.from_filename(str(deck.notebook), resources=resources)
+        body = re.sub(
+            r"<title>.*?</title>",
+            f"<title>{html.escape(title_slide.deck_title)}</title>",
+            body,
+            count=1,
+            flags=re.S,
+        )
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_text(body, encoding="utf-8")
         written.append(target)
         shown = target.relative_to(ROOT) if target.is_relative_to(ROOT) else target
         print(f"slides: {shown}")
     return written
+
+
+#: (query, file suffix) of each handout: the slides, and the slides with notes
+#: (reveal's showNotes on a page of their own after each slide).
+PRINTS = (
+    ("?print-pdf", ".pdf"),
+    ("?print-pdf&showNotes=separate-page", "-notes.pdf"),
+)
+
+
+def _print(chromium, source: Path, query: str, target: Path) -> None:
+    """Print one deck's print view to ``target``, network cut off."""
+    context = chromium.new_context(
+        viewport={"width": SLIDE_WIDTH, "height": SLIDE_HEIGHT}
+    )
+    try:
+        log = browser.block_network(context)
+        page = context.new_page()
+        # Reveal is "ready" before its print layout is done; printing then
+        # gives portrait Letter pages with reflowed slides. Its own
+        # "pdf-ready" event marks the end of the layout.
+        page.add_init_script(
+            "window.addEventListener('pdf-ready',"
+            " () => { window.rlnotesPdfReady = true; }, true);"
+        )
+        page.goto(source.resolve().as_uri() + query)
+        page.wait_for_function("window.rlnotesPdfReady === true")
+        page.evaluate("document.fonts.ready.then(() => true)")
+        page.pdf(path=str(target), prefer_css_page_size=True, print_background=True)
+        if log.blocked:
+            raise RuntimeError(f"{source.name} tried to load {log.blocked}")
+    finally:
+        context.close()
 
 
 def print_pdfs(html_dir: Path = HTML_DIR) -> list[Path]:
@@ -209,31 +305,14 @@ def print_pdfs(html_dir: Path = HTML_DIR) -> list[Path]:
         chromium = browser.launch(p)
         try:
             for source in sources:
-                context = chromium.new_context(
-                    viewport={"width": SLIDE_WIDTH, "height": SLIDE_HEIGHT}
-                )
-                log = browser.block_network(context)
-                page = context.new_page()
-                # Reveal is "ready" before its print layout is done; printing then
-                # gives portrait Letter pages with reflowed slides. Its own
-                # "pdf-ready" event marks the end of the layout.
-                page.add_init_script(
-                    "window.addEventListener('pdf-ready',"
-                    " () => { window.rlnotesPdfReady = true; }, true);"
-                )
-                page.goto(source.resolve().as_uri() + "?print-pdf")
-                page.wait_for_function("window.rlnotesPdfReady === true")
-                page.evaluate("document.fonts.ready.then(() => true)")
-                target = source.with_name(source.name.replace(".slides.html", ".pdf"))
-                page.pdf(
-                    path=str(target), prefer_css_page_size=True, print_background=True
-                )
-                context.close()
-                if log.blocked:
-                    raise RuntimeError(f"{source.name} tried to load {log.blocked}")
-                size = target.stat().st_size
-                print(f"slides-pdf: {target.name} ({size / 1024:.0f} KiB)")
-                written.append(target)
+                for query, suffix in PRINTS:
+                    target = source.with_name(
+                        source.name.replace(".slides.html", suffix)
+                    )
+                    _print(chromium, source, query, target)
+                    size = target.stat().st_size
+                    print(f"slides-pdf: {target.name} ({size / 1024:.0f} KiB)")
+                    written.append(target)
         finally:
             chromium.close()
     return written

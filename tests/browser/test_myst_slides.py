@@ -1,58 +1,174 @@
-"""MyST -> plain Markdown for the decks (no browser needed)."""
+"""Notebook -> lecture deck rewrite and the shared numbering (no browser needed)."""
 
 from __future__ import annotations
 
 import myst_slides as ms
+import nbformat
+import numbering
+import pytest
+from conftest import ROOT
 
-REFS = ms.References(
-    citations={"sutton2018": "Sutton and Barto (2018)", "silver2015": "Silver (2015)"},
-    labels={"def-mp": "Definition (Markov process)"},
-)
+BIB = ROOT / "references.bib"
 
 
-def test_bibtex_author_year(tmp_path):
-    bib = tmp_path / "refs.bib"
-    bib.write_text(
-        "@book{sutton2018,\n  author = {Sutton, Richard S. and Barto, Andrew G.},\n"
-        "  year = {2018},\n}\n@misc{many,\n  author = {A One and B Two and C Three},\n"
-        "  year = {2001},\n}\n"
-    )
-    assert ms.read_bibtex(bib) == {
-        "sutton2018": "Sutton and Barto (2018)",
-        "many": "One et al. (2001)",
+def md(source, slide_type="-"):
+    cell = nbformat.v4.new_markdown_cell(source)
+    cell.metadata["slideshow"] = {"slide_type": slide_type}
+    return cell
+
+
+def code(source, slide_type="-", **metadata):
+    cell = nbformat.v4.new_code_cell(source)
+    cell.metadata["slideshow"] = {"slide_type": slide_type}
+    cell.metadata.update(metadata)
+    return cell
+
+
+FIGURE = {
+    "mystnb": {
+        "figure": {"caption": "The chain, see {eq}`eq-a`.", "name": "fig-05-chain"},
+        "image": {"alt": "Three states in a ring."},
     }
+}
 
 
-def test_citations_and_references():
-    text = "See {cite}`sutton2018,silver2015` and {prf:ref}`def-mp`, {ref}`here <x>`."
-    assert ms.to_markdown(text, REFS, {}) == (
-        "See Sutton and Barto (2018); Silver (2015) and "
-        "Definition (Markov process), here."
-    )
+def chapter_cells():
+    return [
+        md("# Dynamic programming\n\nIntro {cite}`sutton2018`.", "slide"),
+        md("$$\na\n$$ (eq-a)\n\n:::{prf:definition} MDP\n:label: def-x\nA.\n:::"),
+        code("print(inspect.getsource(f))", "subslide"),
+        md("after the listing, {prf:ref}`def-x` and {eq}`eq-a`"),
+        code("plot()", "subslide", **FIGURE),
+        md(":::{exercise}\n:label: ex-1\nDo it.\n:::\n$$\nb\n$$ (eq-b)", "slide"),
+        md(
+            ":::{admonition} Speaker notes\n:class: dropdown\n\nSay {eq}`eq-b`.\n:::",
+            "notes",
+        ),
+    ]
 
 
-def test_labelled_equations_are_numbered_in_order_and_referenced():
-    cells = ["$$\na\n$$ (eq-a)\n\nthen {eq}`eq-b`", "$$\nb\n$$ (eq-b)"]
-    numbers = ms.equation_numbers(cells)
-    assert numbers == {"eq-a": 1, "eq-b": 2}
-    assert ms.to_markdown(cells[0], REFS, numbers) == "$$\na \\tag{1}\n$$\n\nthen (2)"
+def test_chapter_number_is_the_file_prefix():
+    assert numbering.chapter_number("book/05_dynamic_programming.ipynb") == 5
+    assert numbering.chapter_number("00_introduction.ipynb") == 0
+    with pytest.raises(ValueError, match="two-digit chapter prefix"):
+        numbering.chapter_number("book/index.md")
 
 
-def test_directives_become_titled_quotes_and_targets_vanish():
-    text = (
-        "(sec-x)=\n:::{prf:definition} Markov process\n:label: def-mp\n\n"
-        "A *tuple*.\n:::\n```{solution-end}\n```"
-    )
-    assert ms.to_markdown(text, REFS, {}) == (
-        "\n**Definition (Markov process).**\n\n>\n> A *tuple*.\n"
-    )
-
-
-def test_nested_directives_and_admonition_title():
-    text = "::::{admonition} Speaker notes\n:::{note}\ninner\n:::\n::::"
-    out = ms.to_markdown(text, REFS, {})
-    assert out.startswith("**Speaker notes.**")
-    assert "> **Note.**" in out and "> > inner" in out
-    assert ms.directive_labels(":::{exercise}\n:label: ex-1\nx\n:::") == {
-        "ex-1": "Exercise"
+def test_one_counter_per_kind_in_document_order():
+    targets = numbering.label_map(numbering.chapter_targets(chapter_cells(), 5))
+    assert {k: t.name for k, t in targets.items()} == {
+        "eq-a": "(5.1)",
+        "def-x": "Definition 5.1",
+        "fig-05-chain": "Figure 5.1",
+        "ex-1": "Exercise 5.1",
+        "eq-b": "(5.2)",
     }
+    with pytest.raises(ValueError, match="defined twice"):
+        numbering.label_map(numbering.chapter_targets(chapter_cells() * 2, 5))
+
+
+def test_unlabelled_items_are_counted_but_unlabelled_math_is_not():
+    cells = [
+        md("$$\nx\n$$\n\n:::{exercise}\nA\n:::\n\n:::{exercise}\n:label: e2\nB\n:::")
+    ]
+    found = numbering.chapter_targets(cells, 3)
+    assert [(t.kind, t.number) for t in found] == [
+        ("Exercise", "3.1"),
+        ("Exercise", "3.2"),
+    ]
+    nonumber = [md(":::{prf:remark}\n:nonumber:\nx\n:::")]
+    assert numbering.chapter_targets(nonumber, 3)[0].number == ""
+
+
+def test_citations_as_sphinxcontrib_bibtex_formats_them():
+    citations = ms.Citations([BIB], "author_year")
+    assert citations.format("cite", ["sutton2018"]) == "[Sutton and Barto, 2018]"
+    assert citations.format("cite:t", ["watkins1989"]) == "Watkins [1989]"
+    with pytest.raises(ValueError, match="not in the BibTeX"):
+        citations.format("cite", ["nobody1900"])
+    with pytest.raises(ValueError, match="unknown bibtex_reference_style"):
+        ms.Citations([BIB], "no-such-style")
+
+
+def deck(cells, chapter=5):
+    nb = nbformat.v4.new_notebook(cells=cells)
+    refs = ms.References(
+        ms.Citations([BIB], "author_year"),
+        numbering.label_map(numbering.chapter_targets(cells, chapter)),
+    )
+    title = ms.TitleSlide(
+        "Course",
+        chapter,
+        "Dynamic programming",
+        "Based on X",
+        "c.html",
+        "d.pdf",
+        "d-notes.pdf",
+    )
+    resources = {"rlnotes": {"chapter": chapter, "title_slide": title}}
+    nb, resources = ms.DeckPreprocessor(refs).preprocess(nb, resources)
+    return nb.cells, resources
+
+
+def test_deck_rewrite():
+    cells, resources = deck(chapter_cells())
+    types = [c.metadata["slideshow"]["slide_type"] for c in cells]
+    # title slide first; the listing is gone and its slide starts at the next cell;
+    # no subslides remain (no vertical stacks)
+    assert cells[0].metadata["rlnotes_title_slide"]
+    assert "Chapter 5 — Dynamic programming" in cells[0].source
+    assert not any("getsource" in c.source for c in cells)
+    assert "subslide" not in types
+    text = "\n".join(c.source for c in cells)
+    assert "[Sutton and Barto, 2018]" in text
+    assert "\\tag{5.1}" in text and "\\tag{5.2}" in text
+    assert '<span class="rlnotes-eq" id="eq-a"></span>$$' in text
+    assert "Definition 5.1 (MDP)" in text and "Exercise 5.1" in text
+    assert "after the listing, Definition 5.1 and (5.1)" in text
+    # continuation heading on the slides that start without one
+    assert cells[3].source.startswith("## Dynamic programming (continued)\n")
+    assert resources["rlnotes"]["continued"] == 3
+    figure = next(c for c in cells if c.cell_type == "code")
+    assert figure.metadata["rlnotes_caption"] == "Figure 5.1: The chain, see (5.1)."
+    assert figure.metadata["rlnotes_alt"] == "Three states in a ring."
+    notes = cells[-1]
+    assert notes.source == "Say (5.2)."  # the admonition wrapper is unwrapped
+
+
+def test_unknown_reference_is_an_error():
+    with pytest.raises(ValueError, match="unknown label 'eq-zz'"):
+        deck([md("# T\n\nsee {eq}`eq-zz`", "slide")])
+
+
+def test_cross_chapter_references_use_the_other_chapters_numbers():
+    other = numbering.chapter_targets([md("$$\nq\n$$ (eq-03-q)")], 3)
+    refs = ms.References(None, numbering.label_map(other))
+    assert ms.resolve_roles("by {eq}`eq-03-q`", refs) == "by (3.1)"
+
+
+def test_nested_directives_are_boxes():
+    chapter = ms._Chapter([], 1)
+    out = ms.to_markdown(
+        "::::{note}\n:::{admonition} Inner\nx\n:::\n::::", ms.References(), chapter
+    )
+    assert out.count('<div class="rlnotes-box') == 2
+    assert '<p class="rlnotes-box-title">Inner</p>' in out
+
+
+def test_every_book_chapter_rewrites():
+    """All chapters as they are: every label resolves, every number is per chapter."""
+    import slides
+
+    found = slides.decks(ROOT)
+    refs = slides.references(found, ROOT)
+    for d in found:
+        nb = nbformat.read(d.notebook, 4)
+        title = ms.TitleSlide(
+            "C", d.chapter, ms.chapter_title(nb.cells), "B", "c", "p", "n"
+        )
+        resources = {"rlnotes": {"chapter": d.chapter, "title_slide": title}}
+        nb, _ = ms.DeckPreprocessor(refs).preprocess(nb, resources)
+        text = "\n".join(c.source for c in nb.cells)
+        for tag in __import__("re").findall(r"\\tag\{([\d.]+)\}", text):
+            assert tag.startswith(f"{d.chapter}."), (d.name, tag)
+        assert "{cite" not in text and "{eq}" not in text, d.name

@@ -1,0 +1,208 @@
+// rlnotes: make every slide fit the 1280x720 slide at hall size, before
+// reveal.js starts (so reveal counts, numbers and prints the final slides).
+//
+// Text is never made smaller than its minimum (body 28 px, code 22 px, set
+// in rlnotes.css). Instead a slide whose content is taller than the slide is
+// split at the last block that fits (paragraph, list item, equation, code
+// block, output, table row, or a line of a long code listing); the rest goes
+// on a new slide headed "<heading> (continued)" (contract 5). Figures are
+// scaled to the space left under the heading (never below MIN_FIGURE px
+// unless they have a slide of their own). Speaker notes stay with the first
+// part. Layout is measured unscaled, with every slide shown in turn.
+function rlnotesFit(width, height) {
+  var BOTTOM = 60;            // controls, slide number and deck links
+  var LIMIT = height - BOTTOM;
+  var MIN_FIGURE = 300;       // a smaller figure gets a slide of its own
+  var MIN_LINES = 4;          // never leave fewer code lines on a slide
+  var FIGURE = ".jp-OutputArea-output img, .jp-RenderedSVG > svg";
+  var root = document.documentElement;
+  var slides = document.querySelector(".reveal .slides");
+  if (!slides) { return; }
+  root.classList.add("rlnotes-measuring");
+  slides.style.width = width + "px";
+  var sections = Array.prototype.slice.call(slides.querySelectorAll(":scope > section"));
+  var splits = 0;
+
+  function top(el, sec) {
+    return el.getBoundingClientRect().top - sec.getBoundingClientRect().top;
+  }
+  function bottom(el, sec) {
+    return el.getBoundingClientRect().bottom - sec.getBoundingClientRect().top;
+  }
+  function contentBottom(sec) {
+    var last = 0;
+    for (var i = 0; i < sec.children.length; i++) {
+      var child = sec.children[i];
+      if (child.matches("aside.notes")) { continue; }
+      last = Math.max(last, bottom(child, sec));
+    }
+    return last;
+  }
+  // Blocks a slide may be split before, in document order.
+  function blocks(sec) {
+    var out = [];
+    sec.querySelectorAll(":scope > .jp-Cell, :scope > .fragment > .jp-Cell, :scope > figure, :scope > .fragment > figure").forEach(function (cell) {
+      if (cell.matches("figure")) { out.push(cell); return; }
+      var md = cell.querySelector(".jp-RenderedMarkdown");
+      if (cell.classList.contains("jp-MarkdownCell") && md) {
+        Array.prototype.forEach.call(md.children, function (el) {
+          if (el.matches("ul, ol") && el.children.length > 1) {
+            Array.prototype.forEach.call(el.children, function (li) { out.push(li); });
+          } else {
+            out.push(el);
+          }
+        });
+        return;
+      }
+      var input = cell.querySelector(".jp-Cell-inputWrapper");
+      if (input) { out.push(input); }
+      cell.querySelectorAll(".jp-OutputArea-child").forEach(function (o) { out.push(o); });
+    });
+    return out;
+  }
+  function isHeading(el) {
+    return el.matches("h1, h2, h3");
+  }
+  function headingOf(sec) {
+    return sec.querySelector("h1, h2, h3");
+  }
+  // Move `node` and everything after it (within `sec`) into a new section.
+  function splitFrom(sec, node) {
+    var notes = Array.prototype.slice.call(sec.querySelectorAll(":scope > aside.notes"));
+    notes.forEach(function (n) { n.remove(); });
+    var rest = sec.cloneNode(false);
+    rest.removeAttribute("id");
+    rest.classList.remove("rlnotes-measure-current");
+    var moved = node;
+    var cur = node;
+    while (cur !== sec) {
+      var parent = cur.parentNode;
+      var target = parent === sec ? rest : parent.cloneNode(false);
+      var after = [];
+      for (var s = cur.nextSibling; s; s = s.nextSibling) { after.push(s); }
+      target.appendChild(moved);
+      after.forEach(function (x) { target.appendChild(x); });
+      if (target.tagName === "OL" && parent.tagName === "OL") {
+        target.start = (parent.start || 1) + parent.children.length;
+      }
+      if (target.tagName === "TABLE" && parent.tHead && !target.tHead) {
+        target.insertBefore(parent.tHead.cloneNode(true), target.firstChild);
+      }
+      moved = target;
+      cur = parent;
+    }
+    notes.forEach(function (n) { sec.appendChild(n); });
+    sec.after(rest);
+    var heading = headingOf(sec);
+    if (heading) {
+      var cell = document.createElement("div");
+      cell.className = "jp-Cell jp-MarkdownCell jp-Notebook-cell rlnotes-continued";
+      var md = document.createElement("div");
+      md.className = "jp-RenderedHTMLCommon jp-RenderedMarkdown jp-MarkdownOutput";
+      var h = heading.cloneNode(true);
+      h.removeAttribute("id");
+      h.querySelectorAll("[id]").forEach(function (e) { e.removeAttribute("id"); });
+      h.querySelectorAll("a.anchor-link").forEach(function (e) { e.remove(); });
+      var suffix = " (continued)";
+      if (!(h.textContent.trim().endsWith("(continued)"))) {
+        h.appendChild(document.createTextNode(suffix));
+      }
+      if (h.tagName === "H1") {
+        var h2 = document.createElement("h2");
+        while (h.firstChild) { h2.appendChild(h.firstChild); }
+        h = h2;
+      }
+      md.appendChild(h);
+      cell.appendChild(md);
+      rest.insertBefore(cell, rest.firstChild);
+    }
+    // A continuation starts with its content shown, not behind a fragment.
+    var first = rest.children[1];
+    if (first && first.classList.contains("fragment")) {
+      first.classList.remove("fragment");
+    }
+    splits += 1;
+    return rest;
+  }
+  // Split a long code listing between lines so that its first part fits.
+  function splitPre(sec, pre) {
+    var style = getComputedStyle(pre);
+    var line = parseFloat(style.lineHeight) || parseFloat(style.fontSize) * 1.3;
+    var room = LIMIT - top(pre, sec) - parseFloat(style.paddingTop) - parseFloat(style.paddingBottom) - 4;
+    var lines = Math.floor(room / line);
+    if (lines < MIN_LINES) { return null; }
+    var walker = document.createTreeWalker(pre, NodeFilter.SHOW_TEXT);
+    var seen = 0;
+    for (var t = walker.nextNode(); t; t = walker.nextNode()) {
+      var at = -1;
+      while ((at = t.data.indexOf("\n", at + 1)) >= 0) {
+        seen += 1;
+        if (seen === lines) {
+          if (at + 1 >= t.data.length) {
+            // the break is the end of this text node: split before the next one
+            var next = t.nextSibling || t.parentNode.nextSibling;
+            if (!next) { return null; }
+            return splitFrom(sec, next);
+          }
+          return splitFrom(sec, t.splitText(at + 1));
+        }
+      }
+    }
+    return null;
+  }
+  // Scale each figure into the room left under what precedes it.
+  function sizeFigures(sec) {
+    var images = sec.querySelectorAll(FIGURE);
+    images.forEach(function (img) {
+      img.style.height = "";
+      img.style.maxHeight = "";
+    });
+    images.forEach(function (img) {
+      var below = contentBottom(sec) - bottom(img, sec);
+      var room = LIMIT - top(img, sec) - Math.max(0, below) - 8;
+      if (room < MIN_FIGURE) { room = LIMIT - top(img, sec) - 8; }
+      room = Math.max(room, 120);
+      img.style.height = Math.floor(room) + "px";
+      img.style.maxHeight = Math.floor(room) + "px";
+    });
+  }
+  function fit(sec) {
+    sizeFigures(sec);
+    if (contentBottom(sec) <= LIMIT) { return null; }
+    var list = blocks(sec);
+    var firstContent = list.findIndex(function (b) { return !isHeading(b); });
+    for (var k = 0; k < list.length; k++) {
+      var block = list[k];
+      if (block.querySelector(FIGURE)) {
+        // a figure that would get less than MIN_FIGURE px starts a new slide
+        if (top(block, sec) <= LIMIT - MIN_FIGURE || k <= firstContent) { continue; }
+      } else if (bottom(block, sec) <= LIMIT) {
+        continue;
+      }
+      if (k > firstContent) {
+        return splitFrom(sec, block);
+      }
+      // the first block itself is too tall: split inside it
+      var pre = block.matches("pre") ? block : block.querySelector("pre");
+      if (pre) { return splitPre(sec, pre); }
+      var rows = block.querySelectorAll("tbody > tr");
+      for (var r = 1; r < rows.length; r++) {
+        if (bottom(rows[r], sec) > LIMIT) { return splitFrom(sec, rows[r]); }
+      }
+      return null;
+    }
+    return null;
+  }
+  for (var i = 0; i < sections.length; i++) {
+    var sec = sections[i];
+    if (sec.querySelector(".rlnotes-title-slide")) { continue; }
+    sec.classList.add("rlnotes-measure-current");
+    var rest = fit(sec);
+    sec.classList.remove("rlnotes-measure-current");
+    if (rest) { sections.splice(i + 1, 0, rest); }
+  }
+  slides.style.width = "";
+  root.classList.remove("rlnotes-measuring");
+  window.rlnotesSplits = splits;
+  root.setAttribute("data-rlnotes-fit", "done");
+}

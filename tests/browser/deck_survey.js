@@ -1,0 +1,105 @@
+// Everything the deck tests check, measured in one pass over a loaded deck:
+// each slide is shown in turn (no transitions) and examined where it stands.
+// Returns {total, splits, title, notes, slides: [...], equations, figures}.
+async ({ minBody, minCode }) => {
+  Reveal.configure({ transition: "none", backgroundTransition: "none" });
+  const frame = () => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  const box = document.querySelector(".reveal .slides").getBoundingClientRect();
+  const scale = Reveal.getScale();
+  const visible = (el) => {
+    const r = el.getBoundingClientRect();
+    const s = getComputedStyle(el);
+    return r.width > 0 && r.height > 0 && s.visibility !== "hidden" && s.display !== "none"
+      && r.bottom <= box.bottom + 2 && r.top >= box.top - 2;
+  };
+  const px = (el) => parseFloat(getComputedStyle(el).fontSize) / 1;
+  const label = (el) => el.tagName.toLowerCase() + (el.id ? "#" + el.id : "")
+    + (typeof el.className === "string" && el.className ? "." + el.className.trim().split(/\s+/).join(".") : "");
+  const slides = Reveal.getSlides();
+  const out = [];
+  for (let n = 0; n < slides.length; n++) {
+    const slide = slides[n];
+    const idx = Reveal.getIndices(slide);
+    Reveal.slide(idx.h, idx.v, Number.MAX_SAFE_INTEGER);
+    await frame();
+    const heading = Array.from(slide.querySelectorAll("h1, h2, h3"))
+      .find((h) => !h.closest("aside.notes") && visible(h));
+    const small = [];
+    for (const el of slide.querySelectorAll(".jp-RenderedMarkdown p, .jp-RenderedMarkdown li, figcaption")) {
+      if (el.closest("aside.notes") || !el.textContent.trim()) continue;
+      // font-size is in CSS px of the 1280x720 slide (the computed style is unscaled)
+      if (px(el) < minBody - 0.01) small.push({ what: label(el), px: px(el), text: el.textContent.trim().slice(0, 40) });
+    }
+    for (const el of slide.querySelectorAll("pre, code")) {
+      if (el.closest("aside.notes") || !el.textContent.trim()) continue;
+      if (px(el) < minCode - 0.01) small.push({ what: label(el), px: px(el), text: el.textContent.trim().slice(0, 40) });
+    }
+    const scrollbars = [];
+    for (const el of [slide, ...slide.querySelectorAll("*")]) {
+      if (el.closest("aside.notes") || el.closest("mjx-assistive-mml")) continue;
+      const s = getComputedStyle(el);
+      const y = /(auto|scroll)/.test(s.overflowY) && el.scrollHeight > el.clientHeight + 1;
+      const x = /(auto|scroll)/.test(s.overflowX) && el.scrollWidth > el.clientWidth + 1;
+      if (x || y) scrollbars.push(label(el) + (y ? " (vertical)" : " (horizontal)"));
+    }
+    const outside = [];
+    for (const el of slide.querySelectorAll("*")) {
+      if (el.closest("aside.notes")) continue;
+      if (el.tagName !== "MJX-CONTAINER" && el.closest("mjx-container")) continue;
+      const r = el.getBoundingClientRect();
+      if (r.width === 0 && r.height === 0) continue;
+      const tol = 2 * scale;
+      if (r.right - box.right > tol || r.bottom - box.bottom > tol || box.left - r.left > tol || box.top - r.top > tol) {
+        outside.push({ what: label(el), right: Math.round((r.right - box.right) / scale), bottom: Math.round((r.bottom - box.bottom) / scale) });
+        break;
+      }
+    }
+    const figures = [];
+    for (const img of slide.querySelectorAll(".jp-OutputArea-output img, .jp-RenderedSVG > svg")) {
+      const r = img.getBoundingClientRect();
+      const fig = img.closest("figure");
+      const cap = fig ? fig.querySelector("figcaption") : null;
+      figures.push({
+        id: fig ? fig.id : "",
+        caption: cap ? cap.textContent.trim() : "",
+        alt: img.getAttribute("alt") || img.getAttribute("aria-label") || "",
+        offCentre: Math.round(Math.abs((r.left + r.right) / 2 - (box.left + box.right) / 2) / scale),
+        height: Math.round(r.height / scale),
+      });
+    }
+    out.push({
+      n: n + 1,
+      heading: heading ? heading.textContent.replace("¶", "").trim() : "",
+      stacked: slide.parentElement.tagName === "SECTION",
+      notes: Reveal.getSlideNotes(slide) ? 1 : 0,
+      small, scrollbars, outside, figures,
+      equations: slide.querySelectorAll("mjx-container[display='true']").length,
+      title: !!slide.querySelector(".rlnotes-title-slide"),
+    });
+  }
+  Reveal.slide(0, 0, 0);
+  await frame();
+  // Equation number of each labelled equation: the tag of the display math after its anchor.
+  const equations = {};
+  for (const anchor of document.querySelectorAll(".reveal .slides span.rlnotes-eq")) {
+    let el = anchor.nextElementSibling;
+    while (el && el.tagName !== "MJX-CONTAINER") el = el.nextElementSibling;
+    const mtd = el ? el.querySelector("mjx-assistive-mml mlabeledtr > mtd") : null;
+    equations[anchor.id] = mtd ? mtd.textContent.trim() : "";
+  }
+  const figureNumbers = {};
+  for (const fig of document.querySelectorAll(".reveal .slides figure.rlnotes-figure[id]")) {
+    const cap = fig.querySelector("figcaption");
+    const m = cap ? cap.textContent.match(/^Figure\s+([\d.]+)/) : null;
+    figureNumbers[fig.id] = m ? m[1] : "";
+  }
+  return {
+    total: Reveal.getTotalSlides(),
+    splits: window.rlnotesSplits || 0,
+    title: document.title,
+    notes: document.querySelectorAll(".reveal .slides aside.notes").length,
+    slides: out,
+    equations,
+    figures: figureNumbers,
+  };
+}
