@@ -1,9 +1,17 @@
-// Everything the deck tests check, measured in one pass over a loaded deck:
-// each slide is shown in turn (no transitions) and examined where it stands.
+// Everything the deck tests check, measured in one pass over a loaded deck.
+// Moving reveal from slide to slide costs a style pass over the whole deck
+// per slide, so instead every slide is laid out at once, each where reveal
+// puts the current one (they overlap; each is measured against the slide box).
 // Returns {total, splits, title, notes, slides: [...], equations, figures}.
 async ({ minBody, minCode }) => {
   Reveal.configure({ transition: "none", backgroundTransition: "none" });
+  Reveal.slide(0, 0, 0);
   const frame = () => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  const all = document.createElement("style");
+  all.textContent = ".reveal .slides > section { display: block !important;"
+    + " visibility: visible !important; opacity: 1 !important; transform: none !important; }";
+  document.head.appendChild(all);
+  await frame();
   const box = document.querySelector(".reveal .slides").getBoundingClientRect();
   const scale = Reveal.getScale();
   const visible = (el) => {
@@ -19,9 +27,6 @@ async ({ minBody, minCode }) => {
   const out = [];
   for (let n = 0; n < slides.length; n++) {
     const slide = slides[n];
-    const idx = Reveal.getIndices(slide);
-    Reveal.slide(idx.h, idx.v, Number.MAX_SAFE_INTEGER);
-    await frame();
     const heading = Array.from(slide.querySelectorAll("h1, h2, h3"))
       .find((h) => !h.closest("aside.notes") && visible(h));
     const small = [];
@@ -34,21 +39,25 @@ async ({ minBody, minCode }) => {
       if (el.closest("aside.notes") || !el.textContent.trim()) continue;
       if (px(el) < minCode - 0.01) small.push({ what: label(el), px: px(el), text: el.textContent.trim().slice(0, 40) });
     }
+    // MathJax's inner boxes and the notes are judged by their container
+    const own = slide.querySelectorAll(":not(mjx-container *):not(aside.notes *)");
     const scrollbars = [];
-    for (const el of [slide, ...slide.querySelectorAll("*")]) {
-      if (el.closest("aside.notes") || el.closest("mjx-assistive-mml")) continue;
+    for (const el of [slide, ...own]) {
+      if (el.matches("aside.notes")) continue;
+      const y = el.scrollHeight > el.clientHeight + 1;
+      const x = el.scrollWidth > el.clientWidth + 1;
+      if (!(x || y)) continue;
       const s = getComputedStyle(el);
-      const y = /(auto|scroll)/.test(s.overflowY) && el.scrollHeight > el.clientHeight + 1;
-      const x = /(auto|scroll)/.test(s.overflowX) && el.scrollWidth > el.clientWidth + 1;
-      if (x || y) scrollbars.push(label(el) + (y ? " (vertical)" : " (horizontal)"));
+      const sy = y && /(auto|scroll)/.test(s.overflowY);
+      const sx = x && /(auto|scroll)/.test(s.overflowX);
+      if (sx || sy) scrollbars.push(label(el) + (sy ? " (vertical)" : " (horizontal)"));
     }
     const outside = [];
-    for (const el of slide.querySelectorAll("*")) {
-      if (el.closest("aside.notes")) continue;
-      if (el.tagName !== "MJX-CONTAINER" && el.closest("mjx-container")) continue;
+    const tol = 2 * scale;
+    for (const el of own) {
+      if (el.matches("aside.notes")) continue;
       const r = el.getBoundingClientRect();
       if (r.width === 0 && r.height === 0) continue;
-      const tol = 2 * scale;
       if (r.right - box.right > tol || r.bottom - box.bottom > tol || box.left - r.left > tol || box.top - r.top > tol) {
         outside.push({ what: label(el), right: Math.round((r.right - box.right) / scale), bottom: Math.round((r.bottom - box.bottom) / scale) });
         break;
@@ -77,7 +86,7 @@ async ({ minBody, minCode }) => {
       title: !!slide.querySelector(".rlnotes-title-slide"),
     });
   }
-  Reveal.slide(0, 0, 0);
+  all.remove();
   await frame();
   // Equation number of each labelled equation: the tag of the display math after its anchor.
   const equations = {};

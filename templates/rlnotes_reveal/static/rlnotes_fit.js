@@ -13,6 +13,7 @@ function rlnotesFit(width, height) {
   var BOTTOM = 60;            // controls, slide number and deck links
   var LIMIT = height - BOTTOM;
   var MIN_FIGURE = 300;       // a smaller figure gets a slide of its own
+  var MIN_MATH = 22 / 28;     // smallest scale of a too-wide display equation
   var MIN_LINES = 4;          // never leave fewer code lines on a slide
   var FIGURE = ".jp-OutputArea-output img, .jp-RenderedSVG > svg";
   var root = document.documentElement;
@@ -22,6 +23,7 @@ function rlnotesFit(width, height) {
   slides.style.width = width + "px";
   var sections = Array.prototype.slice.call(slides.querySelectorAll(":scope > section"));
   var splits = 0;
+  var unfit = [];  // why a slide could not be made to fit (read by the tests)
 
   function top(el, sec) {
     return el.getBoundingClientRect().top - sec.getBoundingClientRect().top;
@@ -41,7 +43,16 @@ function rlnotesFit(width, height) {
   // Blocks a slide may be split before, in document order.
   function blocks(sec) {
     var out = [];
-    sec.querySelectorAll(":scope > .jp-Cell, :scope > .fragment > .jp-Cell, :scope > figure, :scope > .fragment > figure").forEach(function (cell) {
+    var cells = [];
+    Array.prototype.forEach.call(sec.children, function (child) {
+      if (child.matches(".jp-Cell, figure")) { cells.push(child); return; }
+      if (child.matches("aside.notes")) { return; }
+      // a fragment (or a continued one) holds cells
+      Array.prototype.forEach.call(child.children, function (c) {
+        if (c.matches(".jp-Cell, figure")) { cells.push(c); }
+      });
+    });
+    cells.forEach(function (cell) {
       if (cell.matches("figure")) { out.push(cell); return; }
       var md = cell.querySelector(".jp-RenderedMarkdown");
       if (cell.classList.contains("jp-MarkdownCell") && md) {
@@ -120,6 +131,7 @@ function rlnotesFit(width, height) {
     var first = rest.children[1];
     if (first && first.classList.contains("fragment")) {
       first.classList.remove("fragment");
+      first.classList.add("rlnotes-was-fragment");
     }
     splits += 1;
     return rest;
@@ -130,7 +142,7 @@ function rlnotesFit(width, height) {
     var line = parseFloat(style.lineHeight) || parseFloat(style.fontSize) * 1.3;
     var room = LIMIT - top(pre, sec) - parseFloat(style.paddingTop) - parseFloat(style.paddingBottom) - 4;
     var lines = Math.floor(room / line);
-    if (lines < MIN_LINES) { return null; }
+    if (lines < MIN_LINES) { unfit.push("code block too low: " + lines + " lines"); return null; }
     var walker = document.createTreeWalker(pre, NodeFilter.SHOW_TEXT);
     var seen = 0;
     for (var t = walker.nextNode(); t; t = walker.nextNode()) {
@@ -141,14 +153,14 @@ function rlnotesFit(width, height) {
           if (at + 1 >= t.data.length) {
             // the break is the end of this text node: split before the next one
             var next = t.nextSibling || t.parentNode.nextSibling;
-            if (!next) { return null; }
+            if (!next) { unfit.push("no node after line " + lines); return null; }
             return splitFrom(sec, next);
           }
           return splitFrom(sec, t.splitText(at + 1));
         }
       }
     }
-    return null;
+    unfit.push("code block has fewer than " + lines + " lines"); return null;
   }
   // Scale each figure into the room left under what precedes it.
   function sizeFigures(sec) {
@@ -166,9 +178,21 @@ function rlnotesFit(width, height) {
       img.style.maxHeight = Math.floor(room) + "px";
     });
   }
+  // A display equation wider than the slide is set smaller, down to
+  // MIN_MATH of the body size (22 px, the code minimum), never below.
+  function narrowEquations(sec) {
+    sec.querySelectorAll("mjx-container[display='true']").forEach(function (mjx) {
+      var room = sec.clientWidth - 48;
+      var wide = mjx.scrollWidth;
+      if (wide <= room) { return; }
+      var factor = Math.max(MIN_MATH, room / wide);
+      mjx.style.fontSize = (Math.floor(factor * 1000) / 10) + "%";
+      if (factor === MIN_MATH) { unfit.push("equation " + wide + " px wide"); }
+    });
+  }
   function fit(sec) {
+    narrowEquations(sec);
     sizeFigures(sec);
-    if (contentBottom(sec) <= LIMIT) { return null; }
     var list = blocks(sec);
     var firstContent = list.findIndex(function (b) { return !isHeading(b); });
     for (var k = 0; k < list.length; k++) {
@@ -189,6 +213,7 @@ function rlnotesFit(width, height) {
       for (var r = 1; r < rows.length; r++) {
         if (bottom(rows[r], sec) > LIMIT) { return splitFrom(sec, rows[r]); }
       }
+      unfit.push("cannot split " + block.tagName.toLowerCase() + " " + (block.className || ""));
       return null;
     }
     return null;
@@ -200,9 +225,13 @@ function rlnotesFit(width, height) {
     var rest = fit(sec);
     sec.classList.remove("rlnotes-measure-current");
     if (rest) { sections.splice(i + 1, 0, rest); }
+    if (unfit.length && !unfit[unfit.length - 1].startsWith("slide")) {
+      unfit[unfit.length - 1] = "slide " + (i + 1) + ": " + unfit[unfit.length - 1];
+    }
   }
   slides.style.width = "";
   root.classList.remove("rlnotes-measuring");
   window.rlnotesSplits = splits;
+  window.rlnotesUnfit = unfit;
   root.setAttribute("data-rlnotes-fit", "done");
 }
