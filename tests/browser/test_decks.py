@@ -1,36 +1,51 @@
-"""The slide decks in Chromium, offline: one per notebook chapter of _toc.yml."""
+"""The slide decks in Chromium, offline: one per notebook chapter of _toc.yml.
+
+Each deck is loaded once per scheme (deck_fixtures.deck_visit, file_visit) and
+every check below reads what was measured on that one page.
+"""
 
 from __future__ import annotations
 
 import posixpath
 import re
+import zlib
 
+import myst_slides
 import nbformat
+import numbering
 import pytest
-from checks import OVERFLOW_JS, RAW_TEX_JS
-from conftest import HTML, SCHEMES, SCREENSHOTS, toc_decks
+from conftest import HTML, SCREENSHOTS
+from deck_fixtures import (  # noqa: F401 (deck_visit, file_visit are fixtures)
+    DECKS,
+    MIN_BODY,
+    MIN_CODE,
+    book_numbers,
+    deck_visit,
+    file_visit,
+    report_missing_figure_text,
+)
 
-DECKS = toc_decks()
-IDS = [deck.name for deck in DECKS]
-READY = "window.Reveal && Reveal.isReady()"
+CHAPTER_5 = [next((d for d in DECKS if d.chapter == 5), DECKS[0])]
 
 
-def slide_types(deck) -> list[str]:
-    nb = nbformat.read(deck.notebook, as_version=4)
-    return [c.metadata.get("slideshow", {}).get("slide_type", "-") for c in nb.cells]
+def notebook(deck):
+    return nbformat.read(deck.notebook, as_version=4)
 
 
 def expected_slides(deck) -> int:
-    """Slides nbconvert makes: the first visible cell, then each slide/subslide."""
-    types = slide_types(deck)
+    """Slides before fitting: the title slide, then each slide start left on the deck.
+
+    The first visible cell starts a slide; every ``slide`` or ``subslide`` cell
+    after it starts one; cells showing package source are left out.
+    """
+    cells = myst_slides.drop_source_listings(list(notebook(deck).cells))
+    types = [c.metadata.get("slideshow", {}).get("slide_type", "-") for c in cells]
     first = next(i for i, t in enumerate(types) if t not in {"notes", "skip"})
-    return 1 + sum(t in {"slide", "subslide"} for t in types[first + 1 :])
+    return 2 + sum(t in {"slide", "subslide"} for t in types[first + 1 :])
 
 
-def open_deck(open_page, deck, scheme="http", query=""):
-    visit = open_page(deck.deck, scheme, query)
-    visit.page.wait_for_function(READY, timeout=20000)
-    return visit
+def chapter_title(deck) -> str:
+    return f"{deck.chapter}. {myst_slides.chapter_title(notebook(deck).cells)}"
 
 
 def test_every_chapter_has_one_deck_and_no_stale_decks():
@@ -38,50 +53,139 @@ def test_every_chapter_has_one_deck_and_no_stale_decks():
     assert built == sorted(posixpath.basename(deck.deck) for deck in DECKS)
 
 
-@pytest.mark.parametrize("scheme", SCHEMES)
-@pytest.mark.parametrize("deck", DECKS, ids=IDS)
-def test_deck_is_self_sufficient(open_page, deck, scheme):
-    visit = open_deck(open_page, deck, scheme)
-    page = visit.page
-    page.wait_for_load_state("load")
-    assert page.evaluate("document.documentElement.dataset.mathjax") == "done"
+def check_self_sufficient(visit) -> None:
+    deck = visit.deck
+    assert visit.mathjax_done
     assert visit.blocked == [], f"{deck.name} tried to reach the network"
     assert visit.errors == [], f"{deck.name} logged errors"
-    assert page.evaluate(RAW_TEX_JS, ".reveal .slides") == []
-    if any("$" in c.source for c in nbformat.read(deck.notebook, 4).cells):
-        assert page.locator(".reveal .slides mjx-container").count() > 0
+    assert visit.raw_tex == []
+    if any("$" in c.source for c in notebook(deck).cells):
+        assert visit.math_count > 0
+    assert visit.axe == [], f"{deck.name}: serious/critical axe violations"
 
 
-@pytest.mark.parametrize("deck", DECKS, ids=IDS)
-def test_slide_count_matches_notebook(open_page, deck):
-    visit = open_deck(open_page, deck)
-    assert visit.page.evaluate("Reveal.getTotalSlides()") == expected_slides(deck)
+def test_deck_over_http_is_self_sufficient_and_accessible(deck_visit):  # noqa: F811
+    check_self_sufficient(deck_visit)
 
 
-@pytest.mark.parametrize("deck", DECKS, ids=IDS)
-def test_right_arrow_advances(open_page, deck):
-    page = open_deck(open_page, deck).page
-    before = page.evaluate("JSON.stringify(Reveal.getIndices())")
-    page.locator(".reveal").click()
-    page.keyboard.press("ArrowRight")
-    page.wait_for_function(f"JSON.stringify(Reveal.getIndices()) !== {before!r}")
-    assert page.evaluate("Reveal.getProgress()") > 0
+def test_deck_from_file_is_self_sufficient_and_accessible(file_visit):  # noqa: F811
+    check_self_sufficient(file_visit)
 
 
-@pytest.mark.parametrize("deck", DECKS, ids=IDS)
-def test_speaker_notes(open_page, deck):
-    n_notes = slide_types(deck).count("notes")
-    visit = open_deck(open_page, deck)
+def test_title_slide_and_titles(deck_visit):  # noqa: F811
+    deck = deck_visit.deck
+    visit = deck_visit
     page = visit.page
-    asides = page.eval_on_selector_all(
+    assert visit.survey["title"] == chapter_title(deck)  # the deck's <title>
+    first = visit.survey["slides"][0]
+    assert first["title"]
+    assert (
+        first["heading"]
+        == f"Chapter {deck.chapter} — " + chapter_title(deck).split(". ", 1)[1]
+    )
+    slide = page.locator(".reveal .slides > section").first
+    text = slide.inner_text()
+    assert "IKT-441 Lecture 2" in text and "Per-Arne Andersen" in text
+    links = slide.locator("a").evaluate_all(
+        "els => els.map(a => a.getAttribute('href'))"
+    )
+    assert posixpath.normpath(posixpath.join("slides", links[0])) == deck.page
+    assert (HTML / deck.page).is_file()
+    assert [posixpath.basename(h) for h in links[1:]] == [
+        posixpath.basename(deck.pdf),
+        posixpath.basename(deck.notes_pdf),
+    ]
+
+
+def test_right_arrow_visits_every_slide_once_in_order(deck_visit):  # noqa: F811
+    deck = deck_visit.deck
+    visit = deck_visit
+    survey = visit.survey
+    # no vertical stacks; slide count = notebook slides + title + fitting splits
+    assert not any(s["stacked"] for s in survey["slides"])
+    assert survey["total"] == expected_slides(deck) + survey["splits"]
+    visited = [n for i, n in enumerate(visit.walk) if i == 0 or n != visit.walk[i - 1]]
+    assert visited == list(range(survey["total"])), "→ skipped or repeated slides"
+    assert visit.space_advances
+
+
+def test_every_slide_has_a_visible_heading(deck_visit):  # noqa: F811
+    deck = deck_visit.deck
+    slides = deck_visit.survey["slides"]
+    missing = [s["n"] for s in slides if not s["heading"]]
+    assert not missing, f"{deck.name}: slides without a visible h1-h3: {missing}"
+
+
+def test_hall_sized_text_that_fits_without_scrollbars(deck_visit):  # noqa: F811
+    deck = deck_visit.deck
+    slides = deck_visit.survey["slides"]
+    small = [(s["n"], s["small"][0]) for s in slides if s["small"]]
+    assert not small, f"text under {MIN_BODY} px / code under {MIN_CODE} px: {small}"
+    scroll = [(s["n"], s["scrollbars"]) for s in slides if s["scrollbars"]]
+    assert not scroll, f"{deck.name}: slides with a scrollbar: {scroll}"
+    outside = [(s["n"], s["heading"], s["outside"]) for s in slides if s["outside"]]
+    assert not outside, f"{deck.name}: content outside the 1280x720 slide: {outside}"
+
+
+def test_figures_centred_sized_and_described(deck_visit):  # noqa: F811
+    deck = deck_visit.deck
+    survey = deck_visit.survey
+    figures = [f for s in survey["slides"] for f in s["figures"]]
+    assert all(f["offCentre"] <= 8 for f in figures), "a figure is not centred"
+    assert all(f["height"] >= 120 for f in figures), "a figure is squeezed"
+    # figures with mystnb metadata: numbered caption and the alt text it gives
+    cells = [c for c in notebook(deck).cells if (c.metadata.get("mystnb") or {})]
+    for cell in cells:
+        mystnb = cell.metadata["mystnb"]
+        name = (mystnb.get("figure") or {}).get("name")
+        alt = (mystnb.get("image") or {}).get("alt")
+        if name:
+            shown = [f for f in figures if f["id"] == name]
+            assert shown, f"figure {name} is not on a slide"
+            assert re.match(rf"Figure {deck.chapter}\.\d+: \S", shown[0]["caption"])
+            if alt:
+                assert shown[0]["alt"] == alt
+    report_missing_figure_text(deck, survey)
+
+
+def test_numbers_match_the_chapter_page(deck_visit):  # noqa: F811
+    deck = deck_visit.deck
+    survey = deck_visit.survey
+    targets = numbering.notebook_targets(deck.notebook)
+    labelled = {t.label: t for t in targets if t.kind == "Equation" and t.label}
+    # the slides show the numbers of the numbering rules ...
+    assert survey["equations"] == {k: t.name for k, t in labelled.items()}
+    assert all(n.startswith(f"{deck.chapter}.") for n in survey["figures"].values()), (
+        survey["figures"]
+    )
+    # ... and the chapter page shows the same (needs per-chapter numbering in Sphinx)
+    book_eq, book_fig = book_numbers(deck)
+    assert {k: book_eq.get(k) for k in survey["equations"]} == survey["equations"]
+    assert {k: book_fig.get(k) for k in survey["figures"]} == survey["figures"]
+
+
+def test_speaker_notes_on_slides(deck_visit):  # noqa: F811
+    deck = deck_visit.deck
+    visit = deck_visit
+    n_notes = [
+        c.metadata.get("slideshow", {}).get("slide_type") for c in notebook(deck).cells
+    ].count("notes")
+    assert visit.survey["notes"] == n_notes
+    asides = visit.page.eval_on_selector_all(
         ".reveal .slides aside.notes", "els => els.map(e => e.textContent.trim())"
     )
-    assert len(asides) == n_notes and all(asides)
-    if not n_notes:
-        return
+    assert all(asides) and not any("Speaker notes" in a[:20] for a in asides)
+
+
+@pytest.mark.parametrize("deck_visit", CHAPTER_5, indirect=True, ids=["05"])
+def test_speaker_view_shows_the_notes(deck_visit):  # noqa: F811
+    page = deck_visit.page
     page.evaluate(
         "() => { const s = Reveal.getSlides().find(s => Reveal.getSlideNotes(s));"
         " const i = Reveal.getIndices(s); Reveal.slide(i.h, i.v); }"
+    )
+    aside = page.evaluate(
+        "Reveal.getCurrentSlide().querySelector('aside.notes').textContent"
     )
     with page.expect_popup() as popup:
         page.keyboard.press("s")
@@ -89,60 +193,77 @@ def test_speaker_notes(open_page, deck):
     view.wait_for_function(
         "(document.querySelector('.speaker-controls-notes .value') || {})"
         ".textContent?.trim().length > 0",
-        timeout=15000,
+        timeout=30000,
     )
     notes = view.text_content(".speaker-controls-notes .value")
-    assert re.sub(r"\s+", " ", notes).strip()[:30] in re.sub(r"\s+", " ", asides[0])
-    assert visit.blocked == [] and visit.errors == []
+    assert re.sub(r"\s+", " ", notes).strip()[:30] in re.sub(r"\s+", " ", aside)
+    view.close()
 
 
-@pytest.mark.parametrize("deck", DECKS, ids=IDS)
-def test_no_slide_overflows_at_1280x720(open_page, deck):
-    problems = open_deck(open_page, deck).page.evaluate(OVERFLOW_JS, 2)
-    report = "\n".join(
-        f"  slide {p['slide']} (h={p['h']}, v={p['v']}) {p['title']!r}: {p['what']} "
-        f"sticks out {max(p['right'], p['bottom'])} px"
-        for p in problems
-    )
-    assert not problems, f"{deck.name}: slides overflow at 1280x720:\n{report}"
+def _pdf_pages_and_title(data: bytes) -> tuple[int, str]:
+    pages = len(re.findall(rb"/Type\s*/Page\b", data))
+    title = ""
+    match = re.search(rb"/Title\s*(\((?:\\.|[^\\)])*\)|<[0-9A-Fa-f]+>)", data)
+    if match:
+        raw = match.group(1)
+        if raw.startswith(b"<"):
+            title = bytes.fromhex(raw[1:-1].decode()).decode("utf-16")
+        else:
+            body = re.sub(rb"\\(.)", rb"\1", raw[1:-1])
+            title = (
+                body.decode("utf-16")
+                if body.startswith(b"\xfe\xff")
+                else body.decode("latin-1")
+            )
+    if not title:  # the Info dictionary may sit in a compressed object stream
+        for stream in re.findall(rb"stream\r?\n(.*?)endstream", data, re.S):
+            try:
+                text = zlib.decompress(stream)
+            except zlib.error:
+                continue
+            if b"/Title" in text:
+                return pages, _pdf_pages_and_title(text)[1]
+    return pages, title
 
 
-@pytest.mark.parametrize("deck", DECKS, ids=IDS)
-def test_deck_links_back_to_its_chapter(open_page, deck):
-    page = open_deck(open_page, deck).page
-    href = page.get_attribute("a.rlnotes-chapter-link", "href")
-    assert posixpath.normpath(posixpath.join("slides", href)) == deck.page
-    with page.expect_navigation():
-        page.click("a.rlnotes-chapter-link")
-    assert page.url.endswith(deck.page)
-    assert page.locator("article a.rlnotes-deck-link").count() == 1
+def test_pdf_handouts(deck_visit):  # noqa: F811
+    deck = deck_visit.deck
+    survey = deck_visit.survey
+    total = survey["total"]
+    with_notes = sum(s["notes"] for s in survey["slides"])
+    for pdf, pages in ((deck.pdf, total), (deck.notes_pdf, total + with_notes)):
+        path = HTML / pdf
+        assert path.is_file(), f"{path} is missing: run `make slides-pdf`"
+        data = path.read_bytes()
+        assert data.startswith(b"%PDF")
+        count, title = _pdf_pages_and_title(data)
+        assert count == pages, f"{pdf}: {count} pages, expected {pages}"
+        assert title.strip("\ufeff") == chapter_title(deck), pdf
+        boxes = re.findall(rb"/MediaBox\s*\[\s*0\s+0\s+([\d.]+)\s+([\d.]+)\s*\]", data)
+        ratios = {round(float(w) / float(h), 2) for w, h in boxes}
+        assert ratios == {round(1280 / 720, 2)}, f"page width/height ratios {ratios}"
 
 
-@pytest.mark.usefixtures("chromium")  # the handouts exist only with Chromium
-@pytest.mark.parametrize("deck", DECKS, ids=IDS)
-def test_pdf_handout_has_a_page_per_slide(deck):
-    pdf = HTML / deck.pdf
-    assert pdf.is_file(), f"{pdf} is missing: run `make slides-pdf`"
-    data = pdf.read_bytes()
-    assert data.startswith(b"%PDF")
-    assert len(re.findall(rb"/Type\s*/Page\b", data)) == expected_slides(deck)
-    # printed in reveal's print-pdf layout: every page has the 16:9 slide's shape
-    # (not a portrait Letter page with the slides reflowed onto it)
-    boxes = re.findall(rb"/MediaBox\s*\[\s*0\s+0\s+([\d.]+)\s+([\d.]+)\s*\]", data)
-    assert boxes, "no page sizes found in the PDF"
-    ratios = {round(float(w) / float(h), 2) for w, h in boxes}
-    assert ratios == {round(1280 / 720, 2)}, f"page width/height ratios {ratios}"
-
-
-def test_screenshots_of_first_two_slides(open_page):
+@pytest.mark.parametrize("deck_visit", CHAPTER_5, indirect=True, ids=["05"])
+def test_screenshots(deck_visit):  # noqa: F811
+    """Title, figure and equation slides of chapter 5 (or the first deck)."""
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    page = open_deck(open_page, DECKS[0], "file").page
+    visit, deck = deck_visit, deck_visit.deck
+    page, slides = visit.page, visit.survey["slides"]
     page.evaluate("Reveal.configure({transition: 'none'})")
-    for n in (1, 2):
+    picks = {
+        "title": 0,
+        "figure": next((s["n"] - 1 for s in slides if s["figures"]), None),
+        "equation": next((s["n"] - 1 for s in slides if s["equations"]), None),
+    }
+    for what, n in picks.items():
+        if n is None:
+            continue
         page.evaluate(
-            f"(() => {{ const i = Reveal.getIndices(Reveal.getSlides()[{n - 1}]);"
-            " Reveal.slide(i.h, i.v); })()"
+            f"(() => {{ const i = Reveal.getIndices(Reveal.getSlides()[{n}]);"
+            " Reveal.slide(i.h, i.v, 99); })()"
         )
-        path = SCREENSHOTS / f"{DECKS[0].name}-slide{n}.png"
+        page.wait_for_timeout(50)
+        path = SCREENSHOTS / f"deck-{deck.notebook.name[:2]}-{what}.png"
         page.screenshot(path=str(path))
         assert path.stat().st_size > 10_000

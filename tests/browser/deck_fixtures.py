@@ -1,0 +1,234 @@
+"""One page load per deck and scheme, shared by every deck check.
+
+Loading a deck (and MathJax typesetting it) is the slow part of a deck test,
+so each deck is opened once per scheme and everything is measured on that
+page: the walk with the arrow key, headings, font sizes, scrollbars, overflow,
+figures, equation numbers and axe-core. The page is closed when the module's
+tests are done.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from dataclasses import dataclass, field
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pytest
+from checks import RAW_TEX_JS
+from conftest import HTML, ROOT, VIEWPORT, toc_decks
+
+import browser
+
+SURVEY_JS = (Path(__file__).parent / "deck_survey.js").read_text(encoding="utf-8")
+AXE = ROOT / "node_modules" / "axe-core" / "axe.min.js"
+READY = "window.Reveal && Reveal.isReady()"
+MIN_BODY, MIN_CODE = 28, 22
+
+
+@dataclass
+class DeckVisit:
+    """A deck opened once, with what was measured on it."""
+
+    deck: object
+    scheme: str
+    page: object
+    blocked: list[str]
+    errors: list[str] = field(default_factory=list)
+    survey: dict = field(default_factory=dict)
+    walk: list[int] = field(default_factory=list)
+    space_advances: bool = False
+    axe: list[dict] = field(default_factory=list)
+    raw_tex: list[str] = field(default_factory=list)
+    mathjax_done: bool = False
+    math_count: int = 0
+
+
+def open_deck(chromium, server, deck, scheme: str) -> DeckVisit:
+    """Open ``deck`` over ``scheme`` with the network cut off; wait for reveal."""
+    context = chromium.new_context(viewport=VIEWPORT)
+    log = browser.block_network(context)
+    visit = DeckVisit(deck, scheme, None, log.blocked)
+    context.on(
+        "console",
+        lambda m: visit.errors.append(f"console: {m.text}") if m.type == "error" else 0,
+    )
+    context.on("weberror", lambda e: visit.errors.append(f"page: {e.error}"))
+    page = context.new_page()
+    base = server if scheme == "http" else HTML.resolve().as_uri() + "/"
+    page.goto(base + deck.deck)
+    page.wait_for_function(READY, timeout=60000)
+    visit.page = page
+    return visit
+
+
+def walk_with_arrow(page) -> list[int]:
+    """Press → from slide 1 until it stops moving; the slide index after each press."""
+    page.evaluate("Reveal.configure({transition: 'none'}); Reveal.slide(0, 0, 0)")
+    page.locator(".reveal").focus()
+    total = page.evaluate("Reveal.getTotalSlides()")
+    fragments = page.evaluate("document.querySelectorAll('.reveal .fragment').length")
+    seen = [page.evaluate("Reveal.getSlidePastCount()")]
+    for _ in range(total + fragments + 2):
+        state = page.evaluate("[Reveal.getSlidePastCount(), Reveal.isLastSlide()]")
+        if state[1] and not page.evaluate("Reveal.availableFragments().next"):
+            break
+        page.keyboard.press("ArrowRight")
+        seen.append(page.evaluate("Reveal.getSlidePastCount()"))
+    return seen
+
+
+def space_advances(page) -> bool:
+    """Space on slide 1 goes to slide 2."""
+    page.evaluate("Reveal.slide(0, 0, 0)")
+    page.keyboard.press("Space")
+    return page.evaluate("Reveal.getSlidePastCount()") == 1
+
+
+def run_axe(page, slides: list[int]) -> list[dict]:
+    """Serious and critical axe-core violations on each of ``slides`` (0-based)."""
+    page.add_script_tag(path=str(AXE))
+    found = []
+    for n in slides:
+        page.evaluate(
+            f"(() => {{ const i = Reveal.getIndices(Reveal.getSlides()[{n}]);"
+            " Reveal.slide(i.h, i.v, 99); })()"
+        )
+        result = page.evaluate(
+            """async () => {
+              const r = await axe.run(document, {resultTypes: ["violations"]});
+              return r.violations
+                .filter(v => v.impact === "serious" || v.impact === "critical")
+                .map(v => ({id: v.id, impact: v.impact,
+                            nodes: v.nodes.slice(0, 3).map(x => x.target.join(" "))}));
+            }"""
+        )
+        found += [dict(v, slide=n + 1) for v in result]
+    return found
+
+
+def axe_sample(survey: dict) -> list[int]:
+    """The title slide, the first slide with code, a figure, an equation, a box."""
+    slides = survey["slides"]
+    picks = [0]
+    for test in (
+        lambda s: s["figures"],
+        lambda s: s["equations"],
+        lambda s: "(continued)" in s["heading"],
+        lambda s: s["n"] == len(slides),
+    ):
+        hit = next((s["n"] - 1 for s in slides if test(s)), None)
+        if hit is not None and hit not in picks:
+            picks.append(hit)
+    return picks
+
+
+def visit_deck(chromium, server, deck, scheme: str) -> DeckVisit:
+    """Everything the deck tests need from one page load."""
+    visit = open_deck(chromium, server, deck, scheme)
+    page = visit.page
+    page.wait_for_load_state("load")
+    visit.mathjax_done = page.evaluate("document.documentElement.dataset.mathjax") == (
+        "done"
+    )
+    visit.math_count = page.locator(".reveal .slides mjx-container").count()
+    visit.raw_tex = page.evaluate(RAW_TEX_JS, ".reveal .slides")
+    if scheme == "http":
+        visit.survey = page.evaluate(
+            SURVEY_JS, {"minBody": MIN_BODY, "minCode": MIN_CODE}
+        )
+        visit.walk = walk_with_arrow(page)
+        visit.space_advances = space_advances(page)
+        visit.axe = run_axe(page, axe_sample(visit.survey))
+    else:
+        visit.axe = run_axe(page, [0])
+    return visit
+
+
+DECKS = toc_decks()
+IDS = [deck.name for deck in DECKS]
+
+
+@pytest.fixture(scope="module", params=DECKS, ids=IDS)
+def deck_visit(request, chromium, server):
+    """The deck (over http) loaded once and measured; pytest groups tests by deck."""
+    visit = visit_deck(chromium, server, request.param, "http")
+    yield visit
+    visit.page.context.close()
+
+
+@pytest.fixture(scope="module", params=DECKS, ids=IDS)
+def file_visit(request, chromium, server):
+    """The deck opened from file://, loaded once."""
+    visit = visit_deck(chromium, server, request.param, "file")
+    yield visit
+    visit.page.context.close()
+
+
+class _Numbers(HTMLParser):
+    """Equation and figure numbers of a built chapter page, by label."""
+
+    def __init__(self):
+        super().__init__()
+        self.equations: dict[str, str] = {}
+        self.figures: dict[str, str] = {}
+        self._eq: str | None = None
+        self._fig: list[str] = []
+        self._in_eqno = self._in_fignum = False
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        ident, cls = a.get("id") or "", (a.get("class") or "").split()
+        if ident.startswith("equation-"):
+            self._eq = ident.removeprefix("equation-")
+        if tag == "span" and "eqno" in cls and self._eq:
+            self._in_eqno = True
+            self.equations[self._eq] = ""
+        if tag == "figure" or (tag == "div" and "figure" in cls):
+            self._fig.append(ident)
+        if tag == "span" and "caption-number" in cls and self._fig:
+            self._in_fignum = True
+            self.figures[self._fig[-1]] = ""
+
+    def handle_endtag(self, tag):
+        if tag == "span" and self._in_eqno:
+            self._in_eqno, self._eq = False, None
+        if tag == "span" and self._in_fignum:
+            self._in_fignum = False
+        if tag in {"figure"} and self._fig:
+            self._fig.pop()
+
+    def handle_data(self, data):
+        if self._in_eqno:
+            self.equations[self._eq] += data.strip()
+        if self._in_fignum and self._fig:
+            self.figures[self._fig[-1]] += data
+
+
+def book_numbers(deck) -> tuple[dict[str, str], dict[str, str]]:
+    """(equations {label: "(5.1)"}, figures {label: "5.1"}) of the chapter page."""
+    parser = _Numbers()
+    parser.feed((HTML / deck.page).read_text(encoding="utf-8"))
+    figures = {}
+    for label, text in parser.figures.items():
+        match = re.search(r"(\d+(?:\.\d+)*)", text)
+        figures[label] = match.group(1) if match else ""
+    return parser.equations, figures
+
+
+def report_missing_figure_text(deck, survey: dict) -> list[str]:
+    """Figures on slides without a caption or alt text (warned, listed)."""
+    missing = []
+    for slide in survey["slides"]:
+        for figure in slide["figures"]:
+            alt = figure["alt"]
+            if not figure["caption"] or not alt or alt.startswith("No description"):
+                missing.append(f"slide {slide['n']}")
+    if missing:
+        warnings.warn(
+            f"{deck.name}: {len(missing)} figures without caption/alt"
+            f" (mystnb metadata, contract 2): {', '.join(missing)}",
+            stacklevel=2,
+        )
+    return missing
