@@ -258,8 +258,12 @@ def to_markdown(source: str, refs: References, chapter: _Chapter) -> str:
         label = match.group("label")
         target = chapter.next("Equation", label)
         # the anchor lets a link (and the tests) find the equation by its label
+        # (an HTML block of its own: "$$" must stay at the start of its line)
+        start = match.string.rfind("\n", 0, match.start()) + 1
+        indent = re.match(r"[ \t]*", match.string[start:]).group(0)
         anchor = f'<span class="rlnotes-eq" id="{html.escape(label)}"></span>'
-        return f"{anchor}$${match.group('body').rstrip()} \\tag{{{target.number}}}\n$$"
+        body = match.group("body").rstrip()
+        return f"\n\n{indent}{anchor}\n\n{indent}$${body} \\tag{{{target.number}}}\n$$"
 
     text = LABELLED_EQ.sub(tag, source)
     text = TARGET.sub("", text)

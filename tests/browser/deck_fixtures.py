@@ -97,7 +97,8 @@ def run_axe(page, slides: list[int]) -> list[dict]:
         )
         result = page.evaluate(
             """async () => {
-              const r = await axe.run(document, {resultTypes: ["violations"]});
+              const r = await axe.run(document,
+                {resultTypes: ["violations"], preload: false});
               return r.violations
                 .filter(v => v.impact === "serious" || v.impact === "critical")
                 .map(v => ({id: v.id, impact: v.impact,

@@ -90,9 +90,9 @@ async ({ minBody, minCode }) => {
   await frame();
   // Equation number of each labelled equation: the tag of the display math after its anchor.
   const equations = {};
+  const displayMath = Array.from(document.querySelectorAll(".reveal .slides mjx-container[display='true']"));
   for (const anchor of document.querySelectorAll(".reveal .slides span.rlnotes-eq")) {
-    let el = anchor.nextElementSibling;
-    while (el && el.tagName !== "MJX-CONTAINER") el = el.nextElementSibling;
+    const el = displayMath.find((c) => anchor.compareDocumentPosition(c) & Node.DOCUMENT_POSITION_FOLLOWING);
     const mtd = el ? el.querySelector("mjx-assistive-mml mlabeledtr > mtd") : null;
     equations[anchor.id] = mtd ? mtd.textContent.trim() : "";
   }

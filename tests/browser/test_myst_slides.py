@@ -122,7 +122,7 @@ def test_deck_rewrite():
     text = "\n".join(c.source for c in cells)
     assert "[Sutton and Barto, 2018]" in text
     assert "\\tag{5.1}" in text and "\\tag{5.2}" in text
-    assert '<span class="rlnotes-eq" id="eq-a"></span>$$' in text
+    assert '<span class="rlnotes-eq" id="eq-a"></span>\n\n$$' in text
     assert "Definition 5.1 (MDP)" in text and "Exercise 5.1" in text
     assert "after the listing, Definition 5.1 and (5.1)" in text
     # continuation heading on the slides that start without one
