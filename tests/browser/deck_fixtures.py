@@ -211,11 +211,15 @@ def book_numbers(deck) -> tuple[dict[str, str], dict[str, str]]:
     """(equations {label: "(5.1)"}, figures {label: "5.1"}) of the chapter page."""
     parser = _Numbers()
     parser.feed((HTML / deck.page).read_text(encoding="utf-8"))
+    equations = {}
+    for label, text in parser.equations.items():  # "(5.1)" and the "#" permalink
+        match = re.search(r"\([^()]*\)", text)
+        equations[label] = match.group(0) if match else text
     figures = {}
     for label, text in parser.figures.items():
         match = re.search(r"(\d+(?:\.\d+)*)", text)
         figures[label] = match.group(1) if match else ""
-    return parser.equations, figures
+    return equations, figures
 
 
 def report_missing_figure_text(deck, survey: dict) -> list[str]:
