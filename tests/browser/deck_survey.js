@@ -1,0 +1,114 @@
+// Everything the deck tests check, measured in one pass over a loaded deck.
+// Moving reveal from slide to slide costs a style pass over the whole deck
+// per slide, so instead every slide is laid out at once, each where reveal
+// puts the current one (they overlap; each is measured against the slide box).
+// Returns {total, splits, title, notes, slides: [...], equations, figures}.
+async ({ minBody, minCode }) => {
+  Reveal.configure({ transition: "none", backgroundTransition: "none" });
+  Reveal.slide(0, 0, 0);
+  const frame = () => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  const all = document.createElement("style");
+  all.textContent = ".reveal .slides > section { display: block !important;"
+    + " visibility: visible !important; opacity: 1 !important; transform: none !important; }";
+  document.head.appendChild(all);
+  await frame();
+  const box = document.querySelector(".reveal .slides").getBoundingClientRect();
+  const scale = Reveal.getScale();
+  const visible = (el) => {
+    const r = el.getBoundingClientRect();
+    const s = getComputedStyle(el);
+    return r.width > 0 && r.height > 0 && s.visibility !== "hidden" && s.display !== "none"
+      && r.bottom <= box.bottom + 2 && r.top >= box.top - 2;
+  };
+  const px = (el) => parseFloat(getComputedStyle(el).fontSize) / 1;
+  const label = (el) => el.tagName.toLowerCase() + (el.id ? "#" + el.id : "")
+    + (typeof el.className === "string" && el.className ? "." + el.className.trim().split(/\s+/).join(".") : "");
+  const slides = Reveal.getSlides();
+  const out = [];
+  for (let n = 0; n < slides.length; n++) {
+    const slide = slides[n];
+    const heading = Array.from(slide.querySelectorAll("h1, h2, h3"))
+      .find((h) => !h.closest("aside.notes") && visible(h));
+    const small = [];
+    for (const el of slide.querySelectorAll(".jp-RenderedMarkdown p, .jp-RenderedMarkdown li, figcaption")) {
+      if (el.closest("aside.notes") || !el.textContent.trim()) continue;
+      // font-size is in CSS px of the 1280x720 slide (the computed style is unscaled)
+      if (px(el) < minBody - 0.01) small.push({ what: label(el), px: px(el), text: el.textContent.trim().slice(0, 40) });
+    }
+    for (const el of slide.querySelectorAll("pre, code")) {
+      if (el.closest("aside.notes") || !el.textContent.trim()) continue;
+      if (px(el) < minCode - 0.01) small.push({ what: label(el), px: px(el), text: el.textContent.trim().slice(0, 40) });
+    }
+    // MathJax's inner boxes and the notes are judged by their container
+    const own = slide.querySelectorAll(":not(mjx-container *):not(aside.notes *)");
+    const scrollbars = [];
+    for (const el of [slide, ...own]) {
+      if (el.matches("aside.notes")) continue;
+      const y = el.scrollHeight > el.clientHeight + 1;
+      const x = el.scrollWidth > el.clientWidth + 1;
+      if (!(x || y)) continue;
+      const s = getComputedStyle(el);
+      const sy = y && /(auto|scroll)/.test(s.overflowY);
+      const sx = x && /(auto|scroll)/.test(s.overflowX);
+      if (sx || sy) scrollbars.push(label(el) + (sy ? " (vertical)" : " (horizontal)"));
+    }
+    const outside = [];
+    const tol = 2 * scale;
+    for (const el of own) {
+      if (el.matches("aside.notes")) continue;
+      const r = el.getBoundingClientRect();
+      if (r.width === 0 && r.height === 0) continue;
+      if (r.right - box.right > tol || r.bottom - box.bottom > tol || box.left - r.left > tol || box.top - r.top > tol) {
+        outside.push({ what: label(el), right: Math.round((r.right - box.right) / scale), bottom: Math.round((r.bottom - box.bottom) / scale) });
+        break;
+      }
+    }
+    const figures = [];
+    for (const img of slide.querySelectorAll(".jp-OutputArea-output img, .jp-RenderedSVG > svg")) {
+      const r = img.getBoundingClientRect();
+      const fig = img.closest("figure");
+      const cap = fig ? fig.querySelector("figcaption") : null;
+      figures.push({
+        id: fig ? fig.id : "",
+        caption: cap ? cap.textContent.trim() : "",
+        alt: img.getAttribute("alt") || img.getAttribute("aria-label") || "",
+        offCentre: Math.round(Math.abs((r.left + r.right) / 2 - (box.left + box.right) / 2) / scale),
+        height: Math.round(r.height / scale),
+      });
+    }
+    out.push({
+      n: n + 1,
+      heading: heading ? heading.textContent.replace("¶", "").trim() : "",
+      stacked: slide.parentElement.tagName === "SECTION",
+      notes: Reveal.getSlideNotes(slide) ? 1 : 0,
+      small, scrollbars, outside, figures,
+      equations: slide.querySelectorAll("mjx-container[display='true']").length,
+      title: !!slide.querySelector(".rlnotes-title-slide"),
+    });
+  }
+  all.remove();
+  await frame();
+  // Equation number of each labelled equation: the tag of the display math after its anchor.
+  const equations = {};
+  const displayMath = Array.from(document.querySelectorAll(".reveal .slides mjx-container[display='true']"));
+  for (const anchor of document.querySelectorAll(".reveal .slides span.rlnotes-eq")) {
+    const el = displayMath.find((c) => anchor.compareDocumentPosition(c) & Node.DOCUMENT_POSITION_FOLLOWING);
+    const mtd = el ? el.querySelector("mjx-assistive-mml mlabeledtr > mtd") : null;
+    equations[anchor.id] = mtd ? mtd.textContent.trim() : "";
+  }
+  const figureNumbers = {};
+  for (const fig of document.querySelectorAll(".reveal .slides figure.rlnotes-figure[id]")) {
+    const cap = fig.querySelector("figcaption");
+    const m = cap ? cap.textContent.match(/^Figure\s+([\d.]+)/) : null;
+    figureNumbers[fig.id] = m ? m[1] : "";
+  }
+  return {
+    total: Reveal.getTotalSlides(),
+    splits: window.rlnotesSplits || 0,
+    title: document.title,
+    notes: document.querySelectorAll(".reveal .slides aside.notes").length,
+    slides: out,
+    equations,
+    figures: figureNumbers,
+  };
+}
