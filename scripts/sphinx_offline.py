@@ -163,10 +163,12 @@ def _page_context(app, pagename, templatename, context, doctree) -> None:
     name = posixpath.basename(pagename)
     deck = context["pathto"](f"{SLIDES_SUBDIR}/{name}.slides.html", 1)
     pdf = context["pathto"](f"{SLIDES_SUBDIR}/{name}.pdf", 1)
+    notes = context["pathto"](f"{SLIDES_SUBDIR}/{name}-notes.pdf", 1)
     links = (
         '<p class="rlnotes-deck-links">'
         f'<a class="rlnotes-deck-link" href="{deck}">Slides</a> · '
-        f'<a class="rlnotes-pdf-link" href="{pdf}">PDF handout</a></p>'
+        f'<a class="rlnotes-pdf-link" href="{pdf}">PDF handout</a> · '
+        f'<a class="rlnotes-notes-link" href="{notes}">PDF with speaker notes</a></p>'
     )
     body = context["body"]
     end = body.find("</h1>")

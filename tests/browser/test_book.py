@@ -83,6 +83,8 @@ PAGE_FACTS_JS = """() => {
       document.querySelector("article a.rlnotes-deck-link").getAttribute("href") : null,
     handout: (document.querySelector("article a.rlnotes-pdf-link") || {}).href ?
       document.querySelector("article a.rlnotes-pdf-link").getAttribute("href") : null,
+    notes: (document.querySelector("article a.rlnotes-notes-link") || {}).href ?
+      document.querySelector("article a.rlnotes-notes-link").getAttribute("href") : null,
   };
 }"""
 
@@ -283,7 +285,7 @@ def test_code_cells_have_copy_buttons(report, page):
 @pytest.mark.parametrize("page", CHAPTERS)
 def test_chapter_links_to_its_deck_and_handout(report, page):
     facts = report(page).facts
-    for key in ("deck", "handout"):
+    for key in ("deck", "handout", "notes"):
         assert facts[key], f"{page} has no {key} link"
         assert (HTML / _resolve(page, facts[key])).is_file(), f"{page}: {facts[key]}"
 
