@@ -325,3 +325,138 @@ def windy_gridworld(gamma: float = 1.0) -> GridMDP:
         wind=WINDY_GRIDWORLD_WIND,
         gamma=gamma,
     )
+
+
+# --- Classic dynamic-programming examples (Sutton & Barto chapter 4) ----------------
+
+__all__ += ["car_rental", "gamblers_problem"]
+
+
+def gamblers_problem(p_heads: float = 0.4, goal: int = 100) -> MDP:
+    """Sutton & Barto's gambler's problem (Example 4.3, Figure 4.3).
+
+    States are the capital ``0 .. goal``; ``0`` and ``goal`` are terminal. The
+    actions are the stakes ``1 .. goal // 2`` and in state ``s`` the stakes
+    ``1 .. min(s, goal - s)`` are allowed (the ``allowed`` mask). A stake ``a``
+    wins ``a`` with probability ``p_heads`` and loses it otherwise; reaching the
+    goal pays +1, every other transition 0, gamma 1. So ``V*(s)`` is the largest
+    probability of reaching the goal from ``s``. S&B include the stake 0, which
+    never changes the state; it is left out here so that every policy ends its
+    episodes and policy evaluation is defined with gamma 1. A terminal state allows
+    only the stake 1, as a zero-reward self-loop.
+
+    For ``p_heads < 1/2`` bold play (stake ``min(s, goal - s)``) is optimal; with
+    the defaults ``V*(25) = 0.16``, ``V*(50) = 0.4`` and ``V*(75) = 0.64``.
+    """
+    if isinstance(p_heads, bool) or not isinstance(p_heads, int | float):
+        raise TypeError(f"p_heads must be a real number, got {p_heads!r}")
+    if not 0.0 < p_heads < 1.0:
+        raise ValueError(f"p_heads must be in (0, 1), got {p_heads}")
+    if isinstance(goal, bool) or not isinstance(goal, int | np.integer):
+        raise TypeError(f"goal must be an integer, got {goal!r}")
+    if goal < 2:
+        raise ValueError(f"goal must be >= 2, got {goal}")
+    goal = int(goal)
+    S, stakes = goal + 1, np.arange(1, goal // 2 + 1)
+    s = np.arange(S)[:, None]
+    allowed = stakes[None, :] <= np.minimum(s, goal - s)
+    terminal = (np.arange(S) == 0) | (np.arange(S) == goal)
+    allowed[terminal, 0] = True
+    P = np.zeros((S, len(stakes), S))
+    si, ai = np.nonzero(allowed & ~terminal[:, None])
+    win, lose = si + stakes[ai], si - stakes[ai]
+    P[si, ai, win] += p_heads
+    P[si, ai, lose] += 1.0 - p_heads
+    P[terminal, 0, np.flatnonzero(terminal)] = 1.0
+    R = np.zeros((S, len(stakes)))
+    R[si, ai] = p_heads * (win == goal)
+    return MDP(
+        P,
+        R,
+        1.0,
+        tuple(range(S)),
+        tuple(int(a) for a in stakes),
+        terminal=terminal,
+        allowed=allowed,
+    )
+
+
+def _poisson_pmf(lam: float, n: int) -> np.ndarray:
+    """``P[X = k]`` for ``k = 0 .. n`` of a Poisson(``lam``) variable."""
+    ratios = np.concatenate([[1.0], lam / np.arange(1, n + 1)])
+    return np.exp(-lam) * np.cumprod(ratios)
+
+
+def _folded(lam: float, n: int) -> np.ndarray:
+    """``F[m, k] = P[min(X, m) = k]``, ``m, k = 0 .. n``: Poisson tails folded at m."""
+    pmf = _poisson_pmf(lam, n)
+    m, k = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+    tail = 1.0 - np.concatenate([[0.0], np.cumsum(pmf)[:-1]])  # P[X >= m]
+    return np.where(k < m, pmf[k], 0.0) + np.where(k == m, tail[m], 0.0)
+
+
+def car_rental(
+    max_cars: int = 20,
+    max_move: int = 5,
+    rental_credit: float = 10.0,
+    move_cost: float = 2.0,
+    requests: tuple[float, float] = (3.0, 4.0),
+    returns: tuple[float, float] = (3.0, 2.0),
+    gamma: float = 0.9,
+) -> MDP:
+    """Jack's car rental (Sutton & Barto Example 4.2, Figure 4.2).
+
+    A state is ``(n1, n2)``, the cars at the two locations at the end of a day
+    (``0 .. max_cars`` each, 441 states with the book's numbers). An action is the
+    net number of cars moved overnight from the first location to the second,
+    ``-max_move .. max_move``, at ``move_cost`` per car; it may move only cars that
+    are there. Cars moved to a full location leave the system. Next day the
+    requests at each location are Poisson (means ``requests``), each car rented pays
+    ``rental_credit``, and the cars returned are Poisson (means ``returns``), usable
+    the day after; a location holds at most ``max_cars``. gamma 0.9.
+
+    The Poisson tails are folded onto the boundary: a request for more cars than are
+    there rents them all, and returns beyond ``max_cars`` are sent away, so every
+    row of ``P`` sums to 1 exactly and ``R`` is the exact expected reward (no
+    truncation of the distributions). ``P`` is built as outer products of the two
+    locations' transition matrices.
+    """
+    from . import _checks
+
+    max_cars = _checks.positive_int("max_cars", max_cars, allow_zero=False)
+    max_move = _checks.positive_int("max_move", max_move)
+    rental_credit = float(_checks.real_array("rental_credit", rental_credit, ()))
+    move_cost = float(_checks.real_array("move_cost", move_cost, ()))
+    lams = _checks.real_array("requests", requests, (2,))
+    rets = _checks.real_array("returns", returns, (2,))
+    if np.any(lams <= 0) or np.any(rets <= 0):
+        raise ValueError(
+            f"the Poisson means must be > 0, got requests={tuple(lams)}, "
+            f"returns={tuple(rets)}"
+        )
+    n = max_cars + 1
+    cars = np.arange(n)
+    moves = np.arange(-max_move, max_move + 1)
+    below = cars[None, :] <= cars[:, None]  # [m, j]: j <= m
+    T, rented = [], []  # per location: morning cars m -> evening cars, E[rented]
+    for lam_request, lam_return in zip(lams, rets, strict=True):
+        rent = _folded(lam_request, max_cars)  # rent[m, k] = P[k of m cars rented]
+        gap = np.clip(cars[:, None] - cars[None, :], 0, max_cars)  # m - j
+        left = np.where(below, np.take_along_axis(rent, gap, axis=1), 0.0)
+        # back[j, e] = P[min(j + Y, max_cars) = e] = P[min(Y, room) = e - j]
+        room = (max_cars - cars)[:, None]  # free places when j cars are left
+        gained = np.clip(cars[None, :] - cars[:, None], 0, max_cars)  # e - j
+        back = np.where(below.T, _folded(lam_return, max_cars)[room, gained], 0.0)
+        T.append(left @ back)
+        rented.append(rent @ cars)
+    n1, n2 = (g.ravel() for g in np.meshgrid(cars, cars, indexing="ij"))
+    m1 = np.minimum(n1[:, None] - moves[None, :], max_cars)  # (S, A)
+    m2 = np.minimum(n2[:, None] + moves[None, :], max_cars)
+    allowed = (m1 >= 0) & (m2 >= 0)
+    m1, m2 = np.where(allowed, m1, 0), np.where(allowed, m2, 0)
+    P = np.einsum("sai,saj->saij", T[0][m1], T[1][m2]).reshape(n * n, len(moves), -1)
+    P *= allowed[:, :, None]
+    R = rental_credit * (rented[0][m1] + rented[1][m2]) - move_cost * np.abs(moves)
+    R = np.where(allowed, R, 0.0)
+    states = tuple(zip(n1.tolist(), n2.tolist(), strict=True))
+    return MDP(P, R, gamma, states, tuple(moves.tolist()), allowed=allowed)
