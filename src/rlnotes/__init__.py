@@ -6,7 +6,19 @@ are built on it. Importing the package registers its gymnasium environments
 (:mod:`rlnotes.envs`), e.g. ``gymnasium.make("rlnotes/Maze-5x5-v0")``.
 """
 
-from . import agents, dp, envs, examples, grid, loop, mc, plotting, schedules, td
+from . import (
+    agents,
+    bandits,
+    dp,
+    envs,
+    examples,
+    grid,
+    loop,
+    mc,
+    plotting,
+    schedules,
+    td,
+)
 from .loop import run_episodes
 from .models import MDP, MRP, MarkovChain, q_from_v
 from .policies import (
@@ -22,6 +34,7 @@ __all__ = [
     "MRP",
     "MarkovChain",
     "agents",
+    "bandits",
     "check_policy",
     "deterministic_policy",
     "discounted_return",
