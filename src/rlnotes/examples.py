@@ -460,3 +460,44 @@ def car_rental(
     R = np.where(allowed, R, 0.0)
     states = tuple(zip(n1.tolist(), n2.tolist(), strict=True))
     return MDP(P, R, gamma, states, tuple(moves.tolist()), allowed=allowed)
+
+
+# --- Longer random walks (Sutton & Barto chapters 7 and 12) -------------------------
+
+__all__ += ["random_walk_chain"]
+
+
+def random_walk_chain(
+    n_states: int = 19,
+    left_reward: float = -1.0,
+    right_reward: float = 1.0,
+    gamma: float = 1.0,
+) -> MDP:
+    """Sutton & Barto's 19-state random walk (Example 7.1, Figures 7.2 and 12.3).
+
+    States ``0 .. n_states + 1``: ``0`` and ``n_states + 1`` are the terminal
+    ends, ``1 .. n_states`` the chain; episodes start in the middle,
+    ``(n_states + 1) // 2`` (pass it as ``start`` to :class:`rlnotes.envs.MDPEnv`).
+    Actions ``"left"`` and ``"right"`` move deterministically; entering the left
+    end pays ``left_reward``, the right end ``right_reward``, all else 0. Under the
+    uniform random policy with the defaults the true values are
+    ``v(i) = i / 10 - 1``: -0.9, -0.8, ..., 0.9. With ``n_states=5, left_reward=0``
+    it is the walk of Example 6.2 (:func:`random_walk`).
+    """
+    from . import _checks
+
+    n = _checks.positive_int("n_states", n_states, allow_zero=False)
+    left = float(_checks.real_array("left_reward", left_reward, ()))
+    right = float(_checks.real_array("right_reward", right_reward, ()))
+    S = n + 2
+    inner = np.arange(1, n + 1)
+    P = np.zeros((S, 2, S))
+    P[[0, S - 1], :, [0, S - 1]] = 1.0
+    P[inner, 0, inner - 1] = 1.0
+    P[inner, 1, inner + 1] = 1.0
+    R = np.zeros((S, 2))
+    R[1, 0] += left
+    R[n, 1] += right
+    terminal = np.zeros(S, dtype=bool)
+    terminal[[0, S - 1]] = True
+    return MDP(P, R, gamma, tuple(range(S)), ("left", "right"), terminal=terminal)

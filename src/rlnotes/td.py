@@ -51,3 +51,123 @@ def td0_prediction(
             V[s] += alpha * (step.r + gamma * V[s1] - V[s])
         H[i] = V
     return H if history else V
+
+
+# --- n-step TD and TD(lambda) prediction (Sutton & Barto 2018, 7.1 and 12.2) --------
+
+
+def n_step_td_prediction(
+    env,
+    policy,
+    n: int,
+    episodes: int,
+    alpha: float,
+    gamma: float,
+    seed: int | None = None,
+    V0=0.0,
+    *,
+    max_steps: int | None = None,
+    history: bool = False,
+) -> np.ndarray:
+    """Estimate ``V_pi`` online with n-step TD (S&B section 7.1).
+
+    At time ``t + 1`` the state visited at ``tau = t - n + 1`` moves towards the
+    n-step return ``G = R_{tau+1} + ... + gamma^{n-1} R_{tau+n}
+    + gamma^n V(S_{tau+n})``; returns that reach the episode's end are plain Monte
+    Carlo returns (no bootstrap after a termination, a bootstrap from the last state
+    after a truncation). ``n = 1`` is :func:`td0_prediction`, step for step and with
+    the same random numbers; ``n`` at least the episode length is constant-alpha MC.
+    Arguments and result as in :func:`td0_prediction`.
+    """
+    from . import _checks
+
+    n = _checks.positive_int("n", n, allow_zero=False)
+    episodes, gamma, alpha = _check(episodes, gamma, alpha)
+    if alpha is None:
+        raise TypeError("alpha must be a real number in (0, 1], got None")
+    act, V = _prepare(env, policy, V0, seed)
+    H = np.empty((episodes, len(V)))
+    powers = gamma ** np.arange(n + 1)
+
+    def n_step_return(rewards, tau, end, last_value):
+        """``sum_{i < end - tau} gamma^i R_{tau+i+1} + gamma^(end-tau) last_value``."""
+        k = end - tau
+        G = float(np.dot(powers[:k], rewards[tau:end])) if k > 1 else rewards[tau]
+        return G + powers[k] * last_value
+
+    for i in range(episodes):
+        states, rewards = [], []
+        for t, step in enumerate(
+            rollout(env, act, seed=seed if i == 0 else None, max_steps=max_steps)
+        ):
+            states.append(int(step.s))
+            rewards.append(step.r)
+            s1 = int(step.s1)
+            if step.terminated:
+                V[s1] = 0.0
+            tau = t - n + 1
+            if tau >= 0:
+                s = states[tau]
+                last = 0.0 if step.terminated else V[s1]
+                V[s] += alpha * (n_step_return(rewards, tau, t + 1, last) - V[s])
+        T = len(states)
+        last = 0.0 if step.terminated else V[s1]
+        for tau in range(max(T - n + 1, 0), T):  # returns cut short by the end
+            s = states[tau]
+            V[s] += alpha * (n_step_return(rewards, tau, T, last) - V[s])
+        H[i] = V
+    return H if history else V
+
+
+def td_lambda_prediction(
+    env,
+    policy,
+    lam: float,
+    episodes: int,
+    alpha: float,
+    gamma: float,
+    seed: int | None = None,
+    V0=0.0,
+    *,
+    traces: str = "accumulating",
+    max_steps: int | None = None,
+    history: bool = False,
+) -> np.ndarray:
+    """Estimate ``V_pi`` online with TD(lambda), the backward view (S&B 12.2).
+
+    Each step computes ``delta = R_{t+1} + gamma V(S_{t+1}) - V(S_t)``, marks
+    ``S_t`` in the eligibility trace ``E`` (``traces="accumulating"``:
+    ``E(S_t) += 1``; ``"replacing"``: ``E(S_t) = 1``), moves every state by
+    ``alpha delta E`` and decays ``E *= gamma lam``. Traces start at 0 in each
+    episode. ``lam = 0`` is :func:`td0_prediction` exactly; ``lam = 1`` with
+    accumulating traces is every-visit constant-alpha MC, up to the online updates.
+    Arguments and result as in :func:`td0_prediction`.
+    """
+    from . import _checks
+
+    lam = _checks.unit_interval("lam", lam)
+    if traces not in ("accumulating", "replacing"):
+        raise ValueError(
+            f"traces must be 'accumulating' or 'replacing', got {traces!r}"
+        )
+    episodes, gamma, alpha = _check(episodes, gamma, alpha)
+    if alpha is None:
+        raise TypeError("alpha must be a real number in (0, 1], got None")
+    act, V = _prepare(env, policy, V0, seed)
+    H = np.empty((episodes, len(V)))
+    E = np.zeros(len(V))
+    decay = gamma * lam
+    for i in range(episodes):
+        E[:] = 0.0
+        for step in rollout(
+            env, act, seed=seed if i == 0 else None, max_steps=max_steps
+        ):
+            s, s1 = int(step.s), int(step.s1)
+            if step.terminated:
+                V[s1] = 0.0
+            delta = step.r + gamma * V[s1] - V[s]
+            E[s] = E[s] + 1.0 if traces == "accumulating" else 1.0
+            V += alpha * delta * E
+            E *= decay
+        H[i] = V
+    return H if history else V
