@@ -9,6 +9,7 @@ are built on it. Importing the package registers its gymnasium environments
 from . import (
     agents,
     bandits,
+    batch,
     dp,
     envs,
     examples,
@@ -35,6 +36,7 @@ __all__ = [
     "MarkovChain",
     "agents",
     "bandits",
+    "batch",
     "check_policy",
     "deterministic_policy",
     "discounted_return",
