@@ -19,6 +19,7 @@ from . import (
     plotting,
     schedules,
     td,
+    wrappers,
 )
 from .loop import run_episodes
 from .models import MDP, MRP, MarkovChain, q_from_v
@@ -54,6 +55,7 @@ __all__ = [
     "schedules",
     "td",
     "uniform_policy",
+    "wrappers",
 ]
 
 __version__ = "0.1.0"

@@ -501,3 +501,48 @@ def random_walk_chain(
     terminal = np.zeros(S, dtype=bool)
     terminal[[0, S - 1]] = True
     return MDP(P, R, gamma, tuple(range(S)), ("left", "right"), terminal=terminal)
+
+
+# --- Maximisation bias (Sutton & Barto Example 6.7) ----------------------------------
+
+__all__ += ["maximization_bias"]
+
+
+def maximization_bias(n_b_actions: int = 10, mean: float = -0.1) -> MDP:
+    """Sutton & Barto's maximisation-bias MDP (Example 6.7, Figure 6.5).
+
+    States ``"L", "B", "A", "R"`` in this order; ``L`` and ``R`` are terminal and
+    episodes start in ``A``. In ``A`` two actions are allowed, ``0`` (left, to
+    ``B``) and ``1`` (right, to ``R``), both with reward 0. In ``B`` all of the
+    ``n_b_actions`` actions ``0 .. n_b_actions - 1`` lead to ``L`` with expected
+    reward ``mean``; S&B draw that reward from N(-0.1, 1), which
+    :class:`rlnotes.wrappers.RewardNoise` adds to a sampled episode. Going right
+    is optimal (``V*(A) = 0``) but with noisy estimates ``max_a Q(B, a)`` is biased
+    upwards, so Q-learning goes left more often at first. gamma 1.
+    """
+    from . import _checks
+
+    n = _checks.positive_int("n_b_actions", n_b_actions, allow_zero=False)
+    mean = float(_checks.real_array("mean", mean, ()))
+    L, B, A, R_ = range(4)
+    k = max(n, 2)
+    P = np.zeros((4, k, 4))
+    R = np.zeros((4, k))
+    allowed = np.zeros((4, k), dtype=bool)
+    allowed[[L, R_], 0] = True
+    P[[L, R_], 0, [L, R_]] = 1.0
+    allowed[A, :2] = True
+    P[A, 0, B] = P[A, 1, R_] = 1.0
+    allowed[B, :n] = True
+    P[B, :n, L] = 1.0
+    R[B, :n] = mean
+    terminal = np.array([True, False, False, True])
+    return MDP(
+        P,
+        R,
+        1.0,
+        ("L", "B", "A", "R"),
+        tuple(range(k)),
+        terminal=terminal,
+        allowed=allowed,
+    )
