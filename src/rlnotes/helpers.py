@@ -1,0 +1,218 @@
+"""Small tools the chapters use, tested here instead of written in the notebooks.
+
+- :class:`RandomAgent`: the template's ``predict`` / ``learn`` API, acting at random.
+- :class:`Discretizer`: a continuous observation (CartPole's four numbers) as a tuple
+  of bin indices, so that tabular agents can use it.
+- :func:`sample_episodes` and :func:`mc_estimates`: episodes of a policy and the
+  empirical means ``V(s)`` and ``Q(s, a)`` of the returns that follow.
+- :func:`greedy_path`: the states visited acting greedily in an agent's ``Q``.
+- :func:`example_6_2`: S&B Example 6.2's comparison of TD(0) and constant-alpha MC on
+  the random walk (RMS error against episodes, for several step sizes).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from . import _checks
+from .loop import Transition, rollout
+from .returns import returns
+
+__all__ = [
+    "Discretizer",
+    "RandomAgent",
+    "example_6_2",
+    "greedy_path",
+    "mc_estimates",
+    "sample_episodes",
+]
+
+
+class RandomAgent:
+    """The template's agent API (``predict(s)``, ``learn(s, a, r, s1, t)``), acting
+    uniformly at random over ``n_actions`` with its own seeded generator."""
+
+    def __init__(self, n_actions: int, seed: int | None = None):
+        self.n_actions = _checks.positive_int("n_actions", n_actions, allow_zero=False)
+        self.rng = np.random.default_rng(seed)
+
+    def predict(self, s) -> int:
+        return int(self.rng.integers(self.n_actions))
+
+    def learn(self, s, a, r, s1, t) -> None:
+        """A random agent learns nothing."""
+
+    def end_episode(self) -> None:
+        """Nothing to forget."""
+
+
+class Discretizer:
+    """Bins for each dimension of a continuous observation.
+
+    Dimension ``i`` is cut into ``bins`` equal intervals over
+    ``[-limits[i], limits[i]]``; values outside fall into the first or last bin.
+    ``discretizer(obs)`` returns the tuple of bin indices (``0 .. bins - 1``).
+    :meth:`cartpole` uses the book's limits for CartPole: cart position 2.4,
+    velocity 3.0, pole angle the termination angle (12 degrees), angular velocity
+    3.5.
+    """
+
+    def __init__(self, limits: Sequence[float], bins: int = 10):
+        limits = _checks.real_array("limits", limits)
+        if limits.ndim != 1 or limits.size == 0 or np.any(limits <= 0):
+            raise ValueError(f"limits must be positive numbers, got {limits.tolist()}")
+        self.bins = _checks.positive_int("bins", bins, allow_zero=False)
+        self.limits = limits
+        self.edges = [np.linspace(-x, x, self.bins + 1)[1:-1] for x in limits]
+
+    @classmethod
+    def cartpole(cls, bins: int = 10) -> Discretizer:
+        """The limits of the book's CartPole table (chapter 0)."""
+        return cls([2.4, 3.0, 12 * 2 * np.pi / 360, 3.5], bins)
+
+    @property
+    def n_states(self) -> int:
+        """The number of cells, ``bins ** dimensions``."""
+        return self.bins ** len(self.edges)
+
+    def __call__(self, obs) -> tuple[int, ...]:
+        obs = np.asarray(obs, dtype=float)
+        if obs.shape != (len(self.edges),):
+            raise ValueError(
+                f"expected an observation of {len(self.edges)} numbers, got shape "
+                f"{obs.shape}"
+            )
+        return tuple(
+            int(np.digitize(x, e)) for x, e in zip(obs, self.edges, strict=True)
+        )
+
+
+def sample_episodes(
+    env, policy: Callable, n: int, seed: int | None = None, max_steps=None
+) -> list[list[Transition]]:
+    """``n`` episodes of ``env`` acting with ``a = policy(s, rng)``.
+
+    ``rng = numpy.random.default_rng(seed)``; ``env.reset(seed=seed)`` on the first
+    episode only. Each episode is the list of :class:`rlnotes.loop.Transition`.
+    """
+    if not callable(policy):
+        raise TypeError("policy must be a callable policy(s, rng) -> action")
+    n = _checks.positive_int("n", n)
+    rng = np.random.default_rng(seed)
+    return [
+        list(
+            rollout(
+                env,
+                lambda s: policy(s, rng),
+                seed=seed if i == 0 else None,
+                max_steps=max_steps,
+            )
+        )
+        for i in range(n)
+    ]
+
+
+def mc_estimates(
+    env,
+    policy: Callable,
+    episodes: int,
+    gamma: float,
+    seed: int | None = None,
+    first_visit: bool = True,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Monte Carlo estimates ``V(s)`` and ``Q(s, a)``: mean returns after visits.
+
+    The lecture's empirical means ``sum 1[S_t = s] G_t / sum 1[S_t = s]`` (and the
+    same for ``(s, a)``), first-visit by default or every-visit. Episodes from
+    :func:`sample_episodes`; Discrete spaces; truncated episodes have no returns and
+    are skipped; unvisited entries are 0.
+    """
+    gamma = _checks.gamma_value(gamma)
+    n_s, n_a = int(env.observation_space.n), int(env.action_space.n)
+    sum_v, n_v = np.zeros(n_s), np.zeros(n_s)
+    sum_q, n_q = np.zeros((n_s, n_a)), np.zeros((n_s, n_a))
+    for steps in sample_episodes(env, policy, episodes, seed):
+        if not steps[-1].terminated:
+            continue
+        seen_s, seen_sa = set(), set()
+        for step, g in zip(steps, returns([x.r for x in steps], gamma), strict=True):
+            s, a = int(step.s), int(step.a)
+            if not (first_visit and s in seen_s):
+                sum_v[s] += g
+                n_v[s] += 1
+            if not (first_visit and (s, a) in seen_sa):
+                sum_q[s, a] += g
+                n_q[s, a] += 1
+            seen_s.add(s)
+            seen_sa.add((s, a))
+    return sum_v / np.maximum(n_v, 1), sum_q / np.maximum(n_q, 1)
+
+
+def greedy_path(env, agent, max_steps: int = 100, seed: int | None = None) -> list:
+    """The states visited from ``env.reset(seed=seed)`` acting greedily in ``agent.Q``.
+
+    ``argmax_a Q(s, a)`` with ties to the lowest index, no exploration and no
+    learning; the list ends with the state the episode ended in (or the state
+    reached after ``max_steps`` steps), so it has one more entry than steps.
+    """
+    if not hasattr(agent, "Q"):
+        raise TypeError(f"agent must have a Q table, got {agent!r}")
+    path, step = [], None
+    for step in rollout(
+        env,
+        lambda s: int(np.argmax(agent.Q.peek(s))),
+        seed=seed,
+        max_steps=max_steps,
+    ):
+        path.append(step.s)
+    return path + [step.s1]
+
+
+def example_6_2(
+    alphas: dict | None = None, runs: int = 100, episodes: int = 100, V0: float = 0.5
+) -> dict[tuple[str, float], np.ndarray]:
+    """S&B Example 6.2 (right panel): RMS error of TD(0) and constant-alpha MC.
+
+    On the random walk (``rlnotes/RandomWalk-v0``), with the uniform random policy,
+    from ``V = V0``: for each method and step size, the RMS error over A..E after
+    0, 1, ..., ``episodes`` episodes, averaged over ``runs`` runs (run ``k`` uses
+    seed ``k``). MC is every-visit (:func:`rlnotes.mc.mc_prediction` with
+    ``first_visit=False``). ``alphas`` defaults to S&B's
+    ``{"TD": (0.05, 0.1, 0.15), "MC": (0.01, 0.02, 0.03, 0.04)}``. Returns
+    ``{(method, alpha): curve}``, each curve of length ``episodes + 1``.
+    """
+    import gymnasium
+
+    from . import mc, policies, td
+
+    if alphas is None:
+        alphas = {"TD": (0.05, 0.1, 0.15), "MC": (0.01, 0.02, 0.03, 0.04)}
+    unknown = set(alphas) - {"TD", "MC"}
+    if unknown:
+        raise ValueError(f"methods must be 'TD' or 'MC', got {sorted(unknown)}")
+    runs = _checks.positive_int("runs", runs, allow_zero=False)
+    env = gymnasium.make("rlnotes/RandomWalk-v0")
+    mdp = env.unwrapped.mdp
+    pi = policies.uniform_policy(mdp)
+    true = mdp.mrp(pi).values()[1:6]
+    start = np.full((1, mdp.n_states), V0)
+    kw = dict(V0=V0, history=True)
+
+    def history(method, alpha, seed):
+        if method == "TD":
+            return td.td0_prediction(env, pi, episodes, alpha, 1.0, seed, **kw)
+        return mc.mc_prediction(env, pi, episodes, 1.0, False, seed, alpha=alpha, **kw)
+
+    def rms(H):
+        return np.sqrt(((H[:, 1:6] - true) ** 2).mean(axis=1))
+
+    return {
+        (method, a): np.mean(
+            [rms(np.vstack([start, history(method, a, k)])) for k in range(runs)],
+            axis=0,
+        )
+        for method, values in alphas.items()
+        for a in values
+    }

@@ -1,0 +1,107 @@
+"""The chapters' glue, moved into rlnotes.helpers, reproduces their printed numbers."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import rlnotes as rl
+from rlnotes import helpers
+
+
+def coin(s, rng):
+    return int(rng.integers(2))
+
+
+def test_random_agent_has_the_template_api():
+    agent = helpers.RandomAgent(4, seed=0)
+    actions = [agent.predict((0, 0)) for _ in range(4000)]
+    counts = np.bincount(actions, minlength=4)
+    assert ((counts - 1000) ** 2 / 1000).sum() < 20  # chi-square, 3 dof
+    env = gym.make("rlnotes/GridWorld4x3-v0", max_episode_steps=20)
+    frame = rl.run_episodes(helpers.RandomAgent(4, seed=1), env, 5, seed=7)
+    assert len(frame) == 5
+    with pytest.raises(ValueError):
+        helpers.RandomAgent(0)
+
+
+def test_discretizer_cartpole():
+    d = helpers.Discretizer.cartpole()
+    assert d.n_states == 10**4
+    assert d(np.zeros(4)) == (5, 5, 5, 5)
+    assert d([-10.0, 10.0, -0.2, 0.34]) == (0, 9, 0, 5)
+    env = gym.make("CartPole-v1")
+    assert d.limits[2] == env.unwrapped.theta_threshold_radians
+    with pytest.raises(ValueError):
+        d([0.0, 0.0])
+    with pytest.raises(ValueError):
+        helpers.Discretizer([1.0, -1.0])
+
+
+def test_discretizer_reproduces_chapter_0():
+    # chapter 0: 200 random CartPole episodes visit 240 of the 10^4 cells
+    env = gym.make("CartPole-v1")
+    d = helpers.Discretizer.cartpole()
+    env.action_space.seed(2)
+    visited = set()
+    for seed in range(200):
+        for step in rl.loop.rollout(
+            env, lambda s: env.action_space.sample(), seed=1000 + seed
+        ):
+            visited.update([d(step.s), d(step.s1)])
+    assert len(visited) == 240
+
+
+def test_mc_estimates_reproduce_chapter_6():
+    walk = gym.make("rlnotes/RandomWalk-v0")
+    V, Q = helpers.mc_estimates(walk, coin, 1000, 1.0, seed=0, first_visit=False)
+    # the every-visit table of chapter 6 (rounded as printed)
+    assert V[1:6].round(3).tolist() == [0.174, 0.341, 0.513, 0.682, 0.835]
+    assert Q[1:6, 1].round(3).tolist() == [0.327, 0.505, 0.685, 0.835, 1.0]
+    assert Q[1:6, 0].round(3).tolist() == [0.0, 0.174, 0.346, 0.529, 0.675]
+    # every-visit V agrees with mc_prediction's (the chapter's check)
+    every = rl.mc.mc_prediction(walk, coin, 1000, 1.0, first_visit=False, seed=0)
+    np.testing.assert_allclose(V, every, atol=1e-12)
+    first, _ = helpers.mc_estimates(walk, coin, 1000, 1.0, seed=0)
+    np.testing.assert_allclose(
+        first, rl.mc.mc_prediction(walk, coin, 1000, 1.0, seed=0), atol=1e-12
+    )
+    mdp = walk.unwrapped.mdp
+    Q_true = rl.q_from_v(mdp, mdp.mrp(rl.uniform_policy(mdp)).values())
+    assert np.abs(Q - Q_true)[1:6].max() < 0.05
+
+
+def test_sample_episodes():
+    walk = gym.make("rlnotes/RandomWalk-v0")
+    episodes = helpers.sample_episodes(walk, coin, 3, seed=9)
+    assert len(episodes) == 3 and all(e[-1].terminated for e in episodes)
+    again = helpers.sample_episodes(walk, coin, 3, seed=9)
+    assert [[t.s for t in e] for e in episodes] == [[t.s for t in e] for e in again]
+    with pytest.raises(TypeError):
+        helpers.sample_episodes(walk, np.full((7, 2), 0.5), 3)
+
+
+def test_greedy_path():
+    maze = gym.make("rlnotes/Maze-5x5-v0")
+    mdp = maze.unwrapped.mdp
+    agent = rl.agents.QLearningAgent(0.5, 0.95, n_actions=4, epsilon=0.0, seed=0)
+    optimum = rl.dp.value_iteration(mdp)
+    for s, state in enumerate(mdp.states):
+        agent.Q[state] = optimum.Q[s]
+    path = helpers.greedy_path(maze, agent)
+    assert path[0] == (0, 0) and path[-1] == (4, 4)
+    assert len(path) - 1 == 8  # along the top and down the right: shortest
+    # a Q table of zeros goes up (index 0) into the wall until the step limit
+    stuck = rl.agents.QLearningAgent(0.5, 0.95, n_actions=4, epsilon=0.0)
+    assert helpers.greedy_path(maze, stuck, max_steps=5) == [(0, 0)] * 6
+
+
+def test_example_6_2_reproduces_chapter_6():
+    curves = helpers.example_6_2({"TD": (0.1,)}, runs=100)
+    curve = curves[("TD", 0.1)]
+    assert len(curve) == 101
+    # chapter 6's table: RMS after 10 and 100 episodes, mean over episodes 1-100
+    assert round(curve[10], 3) == 0.129
+    assert round(curve[100], 3) == 0.057
+    assert round(curve[1:].mean(), 3) == 0.069
+    with pytest.raises(ValueError):
+        helpers.example_6_2({"Sarsa": (0.1,)})
