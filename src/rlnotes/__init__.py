@@ -11,7 +11,22 @@ are built on it. Importing the package registers its gymnasium environments
 
 import importlib
 
-from . import agents, dp, envs, examples, grid, loop, mc, schedules, td
+from . import (
+    agents,
+    bandits,
+    batch,
+    dp,
+    envs,
+    examples,
+    grid,
+    helpers,
+    loop,
+    mc,
+    nstep,
+    schedules,
+    td,
+    wrappers,
+)
 from .loop import run_episodes
 from .models import MDP, MRP, MarkovChain, q_from_v
 from .policies import (
@@ -27,6 +42,8 @@ __all__ = [
     "MRP",
     "MarkovChain",
     "agents",
+    "bandits",
+    "batch",
     "check_policy",
     "deterministic_policy",
     "discounted_return",
@@ -35,8 +52,10 @@ __all__ = [
     "examples",
     "greedy_policy",
     "grid",
+    "helpers",
     "loop",
     "mc",
+    "nstep",
     "plotting",
     "q_from_v",
     "returns",
@@ -44,6 +63,7 @@ __all__ = [
     "schedules",
     "td",
     "uniform_policy",
+    "wrappers",
 ]
 
 __version__ = "0.1.0"

@@ -325,3 +325,224 @@ def windy_gridworld(gamma: float = 1.0) -> GridMDP:
         wind=WINDY_GRIDWORLD_WIND,
         gamma=gamma,
     )
+
+
+# --- Classic dynamic-programming examples (Sutton & Barto chapter 4) ----------------
+
+__all__ += ["car_rental", "gamblers_problem"]
+
+
+def gamblers_problem(p_heads: float = 0.4, goal: int = 100) -> MDP:
+    """Sutton & Barto's gambler's problem (Example 4.3, Figure 4.3).
+
+    States are the capital ``0 .. goal``; ``0`` and ``goal`` are terminal. The
+    actions are the stakes ``1 .. goal // 2`` and in state ``s`` the stakes
+    ``1 .. min(s, goal - s)`` are allowed (the ``allowed`` mask). A stake ``a``
+    wins ``a`` with probability ``p_heads`` and loses it otherwise; reaching the
+    goal pays +1, every other transition 0, gamma 1. So ``V*(s)`` is the largest
+    probability of reaching the goal from ``s``. S&B include the stake 0, which
+    never changes the state; it is left out here so that every policy ends its
+    episodes and policy evaluation is defined with gamma 1. A terminal state allows
+    only the stake 1, as a zero-reward self-loop.
+
+    For ``p_heads < 1/2`` bold play (stake ``min(s, goal - s)``) is optimal; with
+    the defaults ``V*(25) = 0.16``, ``V*(50) = 0.4`` and ``V*(75) = 0.64``.
+    """
+    if isinstance(p_heads, bool) or not isinstance(p_heads, int | float):
+        raise TypeError(f"p_heads must be a real number, got {p_heads!r}")
+    if not 0.0 < p_heads < 1.0:
+        raise ValueError(f"p_heads must be in (0, 1), got {p_heads}")
+    if isinstance(goal, bool) or not isinstance(goal, int | np.integer):
+        raise TypeError(f"goal must be an integer, got {goal!r}")
+    if goal < 2:
+        raise ValueError(f"goal must be >= 2, got {goal}")
+    goal = int(goal)
+    S, stakes = goal + 1, np.arange(1, goal // 2 + 1)
+    s = np.arange(S)[:, None]
+    allowed = stakes[None, :] <= np.minimum(s, goal - s)
+    terminal = (np.arange(S) == 0) | (np.arange(S) == goal)
+    allowed[terminal, 0] = True
+    P = np.zeros((S, len(stakes), S))
+    si, ai = np.nonzero(allowed & ~terminal[:, None])
+    win, lose = si + stakes[ai], si - stakes[ai]
+    P[si, ai, win] += p_heads
+    P[si, ai, lose] += 1.0 - p_heads
+    P[terminal, 0, np.flatnonzero(terminal)] = 1.0
+    R = np.zeros((S, len(stakes)))
+    R[si, ai] = p_heads * (win == goal)
+    return MDP(
+        P,
+        R,
+        1.0,
+        tuple(range(S)),
+        tuple(int(a) for a in stakes),
+        terminal=terminal,
+        allowed=allowed,
+    )
+
+
+def _poisson_pmf(lam: float, n: int) -> np.ndarray:
+    """``P[X = k]`` for ``k = 0 .. n`` of a Poisson(``lam``) variable."""
+    ratios = np.concatenate([[1.0], lam / np.arange(1, n + 1)])
+    return np.exp(-lam) * np.cumprod(ratios)
+
+
+def _folded(lam: float, n: int) -> np.ndarray:
+    """``F[m, k] = P[min(X, m) = k]``, ``m, k = 0 .. n``: Poisson tails folded at m."""
+    pmf = _poisson_pmf(lam, n)
+    m, k = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+    tail = 1.0 - np.concatenate([[0.0], np.cumsum(pmf)[:-1]])  # P[X >= m]
+    return np.where(k < m, pmf[k], 0.0) + np.where(k == m, tail[m], 0.0)
+
+
+def car_rental(
+    max_cars: int = 20,
+    max_move: int = 5,
+    rental_credit: float = 10.0,
+    move_cost: float = 2.0,
+    requests: tuple[float, float] = (3.0, 4.0),
+    returns: tuple[float, float] = (3.0, 2.0),
+    gamma: float = 0.9,
+) -> MDP:
+    """Jack's car rental (Sutton & Barto Example 4.2, Figure 4.2).
+
+    A state is ``(n1, n2)``, the cars at the two locations at the end of a day
+    (``0 .. max_cars`` each, 441 states with the book's numbers). An action is the
+    net number of cars moved overnight from the first location to the second,
+    ``-max_move .. max_move``, at ``move_cost`` per car; it may move only cars that
+    are there. Cars moved to a full location leave the system. Next day the
+    requests at each location are Poisson (means ``requests``), each car rented pays
+    ``rental_credit``, and the cars returned are Poisson (means ``returns``), usable
+    the day after; a location holds at most ``max_cars``. gamma 0.9.
+
+    The Poisson tails are folded onto the boundary: a request for more cars than are
+    there rents them all, and returns beyond ``max_cars`` are sent away, so every
+    row of ``P`` sums to 1 exactly and ``R`` is the exact expected reward (no
+    truncation of the distributions). ``P`` is built as outer products of the two
+    locations' transition matrices.
+    """
+    from . import _checks
+
+    max_cars = _checks.positive_int("max_cars", max_cars, allow_zero=False)
+    max_move = _checks.positive_int("max_move", max_move)
+    rental_credit = float(_checks.real_array("rental_credit", rental_credit, ()))
+    move_cost = float(_checks.real_array("move_cost", move_cost, ()))
+    lams = _checks.real_array("requests", requests, (2,))
+    rets = _checks.real_array("returns", returns, (2,))
+    if np.any(lams <= 0) or np.any(rets <= 0):
+        raise ValueError(
+            f"the Poisson means must be > 0, got requests={tuple(lams)}, "
+            f"returns={tuple(rets)}"
+        )
+    n = max_cars + 1
+    cars = np.arange(n)
+    moves = np.arange(-max_move, max_move + 1)
+    below = cars[None, :] <= cars[:, None]  # [m, j]: j <= m
+    T, rented = [], []  # per location: morning cars m -> evening cars, E[rented]
+    for lam_request, lam_return in zip(lams, rets, strict=True):
+        rent = _folded(lam_request, max_cars)  # rent[m, k] = P[k of m cars rented]
+        gap = np.clip(cars[:, None] - cars[None, :], 0, max_cars)  # m - j
+        left = np.where(below, np.take_along_axis(rent, gap, axis=1), 0.0)
+        # back[j, e] = P[min(j + Y, max_cars) = e] = P[min(Y, room) = e - j]
+        room = (max_cars - cars)[:, None]  # free places when j cars are left
+        gained = np.clip(cars[None, :] - cars[:, None], 0, max_cars)  # e - j
+        back = np.where(below.T, _folded(lam_return, max_cars)[room, gained], 0.0)
+        T.append(left @ back)
+        rented.append(rent @ cars)
+    n1, n2 = (g.ravel() for g in np.meshgrid(cars, cars, indexing="ij"))
+    m1 = np.minimum(n1[:, None] - moves[None, :], max_cars)  # (S, A)
+    m2 = np.minimum(n2[:, None] + moves[None, :], max_cars)
+    allowed = (m1 >= 0) & (m2 >= 0)
+    m1, m2 = np.where(allowed, m1, 0), np.where(allowed, m2, 0)
+    P = np.einsum("sai,saj->saij", T[0][m1], T[1][m2]).reshape(n * n, len(moves), -1)
+    P *= allowed[:, :, None]
+    R = rental_credit * (rented[0][m1] + rented[1][m2]) - move_cost * np.abs(moves)
+    R = np.where(allowed, R, 0.0)
+    states = tuple(zip(n1.tolist(), n2.tolist(), strict=True))
+    return MDP(P, R, gamma, states, tuple(moves.tolist()), allowed=allowed)
+
+
+# --- Longer random walks (Sutton & Barto chapters 7 and 12) -------------------------
+
+__all__ += ["random_walk_chain"]
+
+
+def random_walk_chain(
+    n_states: int = 19,
+    left_reward: float = -1.0,
+    right_reward: float = 1.0,
+    gamma: float = 1.0,
+) -> MDP:
+    """Sutton & Barto's 19-state random walk (Example 7.1, Figures 7.2 and 12.3).
+
+    States ``0 .. n_states + 1``: ``0`` and ``n_states + 1`` are the terminal
+    ends, ``1 .. n_states`` the chain; episodes start in the middle,
+    ``(n_states + 1) // 2`` (pass it as ``start`` to :class:`rlnotes.envs.MDPEnv`).
+    Actions ``"left"`` and ``"right"`` move deterministically; entering the left
+    end pays ``left_reward``, the right end ``right_reward``, all else 0. Under the
+    uniform random policy with the defaults the true values are
+    ``v(i) = i / 10 - 1``: -0.9, -0.8, ..., 0.9. With ``n_states=5, left_reward=0``
+    it is the walk of Example 6.2 (:func:`random_walk`).
+    """
+    from . import _checks
+
+    n = _checks.positive_int("n_states", n_states, allow_zero=False)
+    left = float(_checks.real_array("left_reward", left_reward, ()))
+    right = float(_checks.real_array("right_reward", right_reward, ()))
+    S = n + 2
+    inner = np.arange(1, n + 1)
+    P = np.zeros((S, 2, S))
+    P[[0, S - 1], :, [0, S - 1]] = 1.0
+    P[inner, 0, inner - 1] = 1.0
+    P[inner, 1, inner + 1] = 1.0
+    R = np.zeros((S, 2))
+    R[1, 0] += left
+    R[n, 1] += right
+    terminal = np.zeros(S, dtype=bool)
+    terminal[[0, S - 1]] = True
+    return MDP(P, R, gamma, tuple(range(S)), ("left", "right"), terminal=terminal)
+
+
+# --- Maximisation bias (Sutton & Barto Example 6.7) ----------------------------------
+
+__all__ += ["maximization_bias"]
+
+
+def maximization_bias(n_b_actions: int = 10, mean: float = -0.1) -> MDP:
+    """Sutton & Barto's maximisation-bias MDP (Example 6.7, Figure 6.5).
+
+    States ``"L", "B", "A", "R"`` in this order; ``L`` and ``R`` are terminal and
+    episodes start in ``A``. In ``A`` two actions are allowed, ``0`` (left, to
+    ``B``) and ``1`` (right, to ``R``), both with reward 0. In ``B`` all of the
+    ``n_b_actions`` actions ``0 .. n_b_actions - 1`` lead to ``L`` with expected
+    reward ``mean``; S&B draw that reward from N(-0.1, 1), which
+    :class:`rlnotes.wrappers.RewardNoise` adds to a sampled episode. Going right
+    is optimal (``V*(A) = 0``) but with noisy estimates ``max_a Q(B, a)`` is biased
+    upwards, so Q-learning goes left more often at first. gamma 1.
+    """
+    from . import _checks
+
+    n = _checks.positive_int("n_b_actions", n_b_actions, allow_zero=False)
+    mean = float(_checks.real_array("mean", mean, ()))
+    L, B, A, R_ = range(4)
+    k = max(n, 2)
+    P = np.zeros((4, k, 4))
+    R = np.zeros((4, k))
+    allowed = np.zeros((4, k), dtype=bool)
+    allowed[[L, R_], 0] = True
+    P[[L, R_], 0, [L, R_]] = 1.0
+    allowed[A, :2] = True
+    P[A, 0, B] = P[A, 1, R_] = 1.0
+    allowed[B, :n] = True
+    P[B, :n, L] = 1.0
+    R[B, :n] = mean
+    terminal = np.array([True, False, False, True])
+    return MDP(
+        P,
+        R,
+        1.0,
+        ("L", "B", "A", "R"),
+        tuple(range(k)),
+        terminal=terminal,
+        allowed=allowed,
+    )

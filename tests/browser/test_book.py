@@ -84,7 +84,8 @@ PAGE_FACTS_JS = """() => {
     handout: (document.querySelector("article a.rlnotes-pdf-link") || {}).href ?
       document.querySelector("article a.rlnotes-pdf-link").getAttribute("href") : null,
     notes: (document.querySelector("article a.rlnotes-notes-link") || {}).href ?
-      document.querySelector("article a.rlnotes-notes-link").getAttribute("href") : null,
+      document.querySelector("article a.rlnotes-notes-link").getAttribute("href")
+      : null,
   };
 }"""
 
