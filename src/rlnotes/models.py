@@ -142,25 +142,75 @@ class MarkovChain(_Labelled):
         mu = self._start_distribution(start)
         return mu @ np.linalg.matrix_power(self.P, k)
 
+    # Structure (rlnotes.chains): classes, period, stationary distributions.
+
+    def communication_classes(self) -> list[tuple]:
+        """The communication classes as tuples of state labels (see
+        :func:`rlnotes.chains.communication_classes`)."""
+        from . import chains
+
+        return [self._labels_of(c) for c in chains.communication_classes(self.P)]
+
+    def recurrent_classes(self) -> list[tuple]:
+        """The recurrent (closed) classes as tuples of state labels; the other
+        states are transient."""
+        from . import chains
+
+        return [self._labels_of(c) for c in chains.recurrent_classes(self.P)]
+
+    def _labels_of(self, indices) -> tuple:
+        return tuple(self.states[i] for i in indices)
+
+    @property
+    def is_irreducible(self) -> bool:
+        """True when every state reaches every other (one communication class)."""
+        from . import chains
+
+        return chains.is_irreducible(self.P)
+
+    @property
+    def period(self) -> int:
+        """The period: the lcm of the periods of the recurrent classes."""
+        from . import chains
+
+        return chains.period(self.P)
+
+    @property
+    def is_aperiodic(self) -> bool:
+        """True when the period is 1."""
+        return self.period == 1
+
+    def stationary_distributions(self) -> np.ndarray:
+        """One stationary distribution per recurrent class, as the rows of an array.
+
+        Row ``i`` lives on ``recurrent_classes()[i]``; every stationary
+        distribution is a mixture of the rows. Computed by GTH
+        (:func:`rlnotes.chains.gth_solve`), which stays accurate on nearly
+        reducible chains.
+        """
+        from . import chains
+
+        pi = chains.stationary_distributions(self.P)
+        pi.flags.writeable = False
+        return pi
+
     def stationary_distribution(self) -> np.ndarray:
         """The distribution ``pi`` with ``pi P = pi``, if it is unique.
 
-        Solved as a linear system (``pi (P - I) = 0`` with ``sum(pi) = 1``). Raises
+        It is unique exactly when the chain has one recurrent (closed) class, and it
+        is then that class's distribution (zero on the transient states). Raises
         ``ValueError`` when the chain has several closed classes, since then every
         mixture of their stationary distributions is stationary.
         """
-        n = self.n_states
-        A = np.vstack([self.P.T - np.eye(n), np.ones((1, n))])
-        b = np.zeros(n + 1)
-        b[-1] = 1.0
-        pi, _, rank, _ = np.linalg.lstsq(A, b, rcond=None)
-        if rank < n:
+        pi = self.stationary_distributions()
+        if len(pi) > 1:
+            shown = "; ".join(map(repr, self.recurrent_classes()))
             raise ValueError(
                 "the stationary distribution is not unique: the chain has more than "
-                "one closed class of states"
+                f"one closed class of states ({shown}); stationary_distributions() "
+                "gives one per class"
             )
-        pi[np.abs(pi) < 1e-15] = 0.0
-        return pi
+        return pi[0]
 
 
 def _converge(sweeps: Iterator[np.ndarray], V, theta, max_sweeps):
