@@ -118,6 +118,19 @@ book-strict: $(STAMP) $(NODE_STAMP)
 browser: $(STAMP)
 	$(BIN)/pytest tests/browser
 
+## Mutation testing (not part of `make test`) --------------------------------
+
+# How many small code changes (mutants) the unit tests catch, per core module:
+# scripts/mutate.py forks one child per mutant and runs only the tests that call
+# the mutated function. Equivalent mutants, with reasons, are listed in
+# scripts/mutate_equivalent.txt. MUTATE_MODULES=policies,dp runs some modules only.
+MUTATE_MODULES ?=
+MUTATE_JOBS ?= 2
+.PHONY: mutate
+mutate: $(STAMP)
+	$(BIN)/python scripts/mutate.py --jobs $(MUTATE_JOBS) \
+		$(if $(MUTATE_MODULES),--modules $(MUTATE_MODULES))
+
 ## Maintenance ---------------------------------------------------------------
 
 # Re-run every notebook in place; stored outputs are then what nbval checks.

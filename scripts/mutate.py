@@ -1,0 +1,617 @@
+"""Mutation testing of the core modules: how many small bugs do the unit tests catch?
+
+``make mutate`` runs this. For each module it makes *mutants*, copies of one function
+with one small change (``<`` for ``<=``, ``+`` for ``-``, a constant off by one, a
+condition negated, an assignment of ``None``...), and runs that module's unit tests
+against each. A mutant is *killed* when a test fails (or the run exceeds its time
+limit), and *survives* when every test still passes: then no test checks that
+behaviour. It prints one row per module (mutants, killed, survived, kill %) and every
+survivor, so that a test can be written for it.
+
+How it runs, and why not mutmut: the parent process imports rlnotes and its heavy
+dependencies once; each mutant runs in a forked child, which swaps the mutated
+function's code object in (``func.__code__``, so every reference to the function sees
+it, including ``from x import f`` copies), then runs ``pytest -x`` on the module's
+test files. Nothing is copied or written to disk, the tree is never modified, and a
+mutant costs one pytest collection plus the tests up to the first failure.
+
+Scope: code inside functions and methods, plus module-level ``NAME = number``
+constants. Not mutated: docstrings, f-strings and the message of a ``raise`` (text
+for people, not behaviour), annotations, decorators and class bodies.
+
+Equivalent mutants (changes no test can detect because behaviour does not change)
+are listed with a reason in ``scripts/mutate_equivalent.txt``; they are reported
+separately and not counted in the kill rate.
+
+Usage::
+
+    python scripts/mutate.py [--modules policies,dp] [--jobs 2] [--list]
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import importlib
+import json
+import os
+import signal
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+EQUIVALENT = ROOT / "scripts" / "mutate_equivalent.txt"
+
+#: module -> the unit-test files that exercise it (kept small: each mutant runs them).
+MODULES = {
+    "policies": ["test_policies.py", "test_behaviour.py", "test_dp.py"],
+    "returns": ["test_returns.py", "test_validation.py"],
+    "schedules": ["test_agents.py", "test_validation.py"],
+    "mc": ["test_prediction.py", "test_behaviour.py"],
+    "td": ["test_prediction.py", "test_behaviour.py"],
+    "chains": ["test_chains.py", "test_models.py"],
+    "agents": ["test_agents.py", "test_behaviour.py"],
+    "loop": ["test_loop.py", "test_behaviour.py"],
+    "models": ["test_models.py", "test_validation.py", "test_chains.py", "test_dp.py"],
+    "dp": ["test_dp.py", "test_behaviour.py"],
+}
+DEFAULT = list(MODULES)
+APPLY_ERROR = 99  # exit code of a child that could not install its mutant
+
+PYTEST_ARGS = [
+    "-x",
+    "-q",
+    "-p",
+    "no:cacheprovider",
+    "-p",
+    "no:randomly",
+    "-o",
+    "addopts=",
+]
+
+COMPARE = {
+    ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,
+    ast.Eq: ast.NotEq, ast.NotEq: ast.Eq, ast.Is: ast.IsNot, ast.IsNot: ast.Is,
+    ast.In: ast.NotIn, ast.NotIn: ast.In,
+}  # fmt: skip
+BINARY = {
+    ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
+    ast.FloorDiv: ast.Div, ast.Mod: ast.Div, ast.Pow: ast.Mult, ast.MatMult: ast.Mult,
+    ast.BitAnd: ast.BitOr, ast.BitOr: ast.BitAnd, ast.BitXor: ast.BitAnd,
+    ast.LShift: ast.RShift, ast.RShift: ast.LShift,
+}  # fmt: skip
+
+
+@dataclass
+class Mutant:
+    module: str
+    qualname: str  # the module-level function or method whose code changes
+    line: int
+    before: str
+    after: str
+    tree: ast.Module  # the whole module with this one change
+    top: ast.AST | None  # the def of ``qualname`` (None: a module constant)
+    key: str = ""
+    status: str = ""
+    tests: list = None
+
+    def describe(self) -> str:
+        where = f"{self.module}.py:{self.line} {self.qualname}"
+        return f"{where}: {self.before} -> {self.after}"
+
+
+def _short(node: ast.AST, limit: int = 90) -> str:
+    text = " ".join(ast.unparse(node).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _docstring(node) -> ast.AST | None:
+    body = getattr(node, "body", None)
+    if (
+        isinstance(body, list)
+        and body
+        and isinstance(body[0], ast.Expr)
+        and isinstance(body[0].value, ast.Constant)
+    ):
+        if isinstance(body[0].value.value, str):
+            return body[0].value
+    return None
+
+
+class _Sites(ast.NodeVisitor):
+    """Collects, for every mutable node, the (qualname, top def) it belongs to."""
+
+    def __init__(self):
+        self.sites: list[tuple[ast.AST, str, ast.AST | None]] = []
+        self.skip: set[int] = set()
+        self.stack: list[str] = []
+        self.top: ast.AST | None = None
+
+    def visit_Module(self, node):
+        doc = _docstring(node)
+        if doc is not None:
+            self.skip.add(id(doc))
+        for stmt in node.body:
+            if isinstance(stmt, ast.FunctionDef | ast.AsyncFunctionDef):
+                self._def(stmt, stmt.name)
+            elif isinstance(stmt, ast.ClassDef):
+                doc = _docstring(stmt)
+                for item in stmt.body:
+                    if isinstance(item, ast.FunctionDef | ast.AsyncFunctionDef):
+                        self._def(item, f"{stmt.name}.{item.name}")
+            elif (
+                isinstance(stmt, ast.Assign)
+                and len(stmt.targets) == 1
+                and isinstance(stmt.targets[0], ast.Name)
+                and isinstance(stmt.value, ast.Constant)
+                and isinstance(stmt.value.value, int | float)
+                and not isinstance(stmt.value.value, bool)
+            ):
+                self.sites.append((stmt.value, stmt.targets[0].id, None))
+
+    def _def(self, node, qualname):
+        self.top, self.qualname = node, qualname
+        doc = _docstring(node)
+        if doc is not None:
+            self.skip.add(id(doc))
+        for default in node.args.defaults + [d for d in node.args.kw_defaults if d]:
+            self.visit(default)
+        for stmt in node.body:
+            self.visit(stmt)
+
+    def generic_visit(self, node):
+        if id(node) in self.skip:
+            return
+        if isinstance(node, ast.JoinedStr):
+            return  # f-strings: messages
+        if isinstance(node, ast.Raise):
+            # The exception's message is for people; mutate the rest of the raise.
+            exc = node.exc
+            if isinstance(exc, ast.Call):
+                for arg in exc.args:
+                    if isinstance(arg, ast.Constant) and isinstance(arg.value, str):
+                        self.skip.add(id(arg))
+            if node.exc is not None:
+                self.visit(node.exc)
+            return
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda):
+            doc = _docstring(node)
+            if doc is not None:
+                self.skip.add(id(doc))
+            args = node.args
+            for default in args.defaults + [d for d in args.kw_defaults if d]:
+                self.visit(default)
+            body = node.body if isinstance(node.body, list) else [node.body]
+            for stmt in body:
+                self.visit(stmt)
+            return
+        if isinstance(node, ast.ClassDef):
+            return
+        if isinstance(node, ast.arg):
+            return  # annotations
+        if isinstance(node, ast.AnnAssign):
+            if node.value is not None:
+                self.sites.append((node, self.qualname, self.top))
+                self.visit(node.value)
+            return
+        self.sites.append((node, self.qualname, self.top))
+        super().generic_visit(node)
+
+
+def _variants(node: ast.AST):
+    """(before, after, apply, undo) for each mutation of ``node``."""
+    out = []
+
+    def swap(obj, attr, new):
+        old = getattr(obj, attr)
+        return (lambda: setattr(obj, attr, new), lambda: setattr(obj, attr, old))
+
+    if isinstance(node, ast.Compare):
+        for i, op in enumerate(node.ops):
+            new = COMPARE.get(type(op))
+            if new is not None:
+                ops = list(node.ops)
+                ops[i] = new()
+                out.append(("ops", swap(node, "ops", ops)))
+    elif isinstance(node, ast.BinOp | ast.AugAssign):
+        new = BINARY.get(type(node.op))
+        if new is not None:
+            out.append(("op", swap(node, "op", new())))
+    elif isinstance(node, ast.BoolOp):
+        out.append(
+            (
+                "op",
+                swap(
+                    node, "op", ast.Or() if isinstance(node.op, ast.And) else ast.And()
+                ),
+            )
+        )
+    elif isinstance(node, ast.Constant):
+        v = node.value
+        if isinstance(v, bool):
+            out.append(("value", swap(node, "value", not v)))
+        elif isinstance(v, int):
+            out.append(("value", swap(node, "value", v + 1)))
+        elif isinstance(v, float):
+            out.append(("value", swap(node, "value", v + 1.0)))
+        elif isinstance(v, str):
+            out.append(("value", swap(node, "value", f"XX{v}XX")))
+    elif isinstance(node, ast.If | ast.While | ast.IfExp):
+        test = node.test
+        exact = (ast.Eq, ast.NotEq, ast.Is, ast.IsNot, ast.In, ast.NotIn)
+        negates = isinstance(test, ast.UnaryOp) and isinstance(test.op, ast.Not)
+        # ``a == b`` negated is the ``!=`` mutant already made: not again.
+        negates |= isinstance(test, ast.Compare) and isinstance(test.ops[0], exact)
+        negates &= not isinstance(test, ast.Compare) or len(test.ops) == 1
+        if not negates:
+            negated = ast.copy_location(ast.UnaryOp(ast.Not(), test), test)
+            out.append(("test", swap(node, "test", negated)))
+    elif isinstance(node, ast.Assign | ast.AnnAssign) and node.value is not None:
+        if not (isinstance(node.value, ast.Constant) and node.value.value is None):
+            none = ast.copy_location(ast.Constant(None), node.value)
+            out.append(("value", swap(node, "value", none)))
+    return out
+
+
+class _Replace(ast.NodeTransformer):
+    def __init__(self, target, new):
+        self.target, self.new = target, new
+
+    def generic_visit(self, node):
+        if node is self.target:
+            return self.new
+        return super().generic_visit(node)
+
+
+def mutants(module: str) -> list[Mutant]:
+    path = ROOT / "src" / "rlnotes" / f"{module}.py"
+    tree = ast.parse(path.read_text(), filename=str(path))
+    sites = _Sites()
+    sites.visit(tree)
+    found = []
+    for node, qualname, top in sites.sites:
+        # ``not x`` -> ``x`` and ``-x`` -> ``x``; break <-> continue: node replacements.
+        replacements = []
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not | ast.USub):
+            replacements.append(node.operand)
+        if isinstance(node, ast.Break | ast.Continue):
+            other = ast.Continue() if isinstance(node, ast.Break) else ast.Break()
+            replacements.append(ast.copy_location(other, node))
+        for new in replacements:
+            found.append((node, new, qualname, top, _short(node), _short(new)))
+        for attr, change in _variants(node):
+            if change is None:
+                continue
+            apply, undo = change
+            # A branch is shown by its condition, not by its whole body.
+            before = _short(node.test if attr == "test" else node)
+            apply()
+            after = _short(node.test if attr == "test" else node)
+            undo()
+            found.append((node, (apply, undo), qualname, top, before, after))
+    result, seen = [], {}
+    for node, change, qualname, top, before, after in found:
+        key = f"{module}:{qualname}: {before} -> {after}"
+        seen[key] = seen.get(key, 0) + 1
+        if seen[key] > 1:
+            key += f" [{seen[key]}]"
+        result.append(
+            Mutant(
+                module,
+                qualname,
+                getattr(node, "lineno", 0),
+                before,
+                after,
+                (tree, node, change),
+                top,
+                key,
+            )  # fmt: skip
+        )
+    return result
+
+
+def _functions(mod) -> dict:
+    """(qualname, first line) -> function object, for the module's own functions."""
+    found = {}
+
+    def add(fn):
+        code = getattr(fn, "__code__", None)
+        if code is not None and getattr(fn, "__module__", None) == mod.__name__:
+            found[(code.co_qualname, code.co_firstlineno)] = fn
+
+    for obj in vars(mod).values():
+        if isinstance(obj, type) and obj.__module__ == mod.__name__:
+            for member in vars(obj).values():
+                if isinstance(member, property):
+                    for f in (member.fget, member.fset, member.fdel):
+                        if f is not None:
+                            add(f)
+                elif isinstance(member, staticmethod | classmethod):
+                    add(member.__func__)
+                else:
+                    add(member)
+        else:
+            add(obj)
+    return found
+
+
+def _codes(code, found):
+    found[(code.co_qualname, code.co_firstlineno)] = code
+    for const in code.co_consts:
+        if hasattr(const, "co_qualname"):
+            _codes(const, found)
+    return found
+
+
+def _apply(m: Mutant) -> None:
+    """Install mutant ``m`` in the running interpreter (in the forked child)."""
+    tree, node, change = m.tree
+    if isinstance(change, tuple):
+        change[0]()
+    else:
+        tree = _Replace(node, change).visit(tree)
+    ast.fix_missing_locations(tree)
+    mod = importlib.import_module(f"rlnotes.{m.module}")
+    if m.top is None:  # a module constant
+        setattr(mod, m.qualname, node.value if isinstance(node, ast.Constant) else None)
+        return
+    code = compile(tree, mod.__file__, "exec")
+    top = m.top
+    lineno = top.decorator_list[0].lineno if top.decorator_list else top.lineno
+    fn = _functions(mod)[(m.qualname, lineno)]
+    fn.__code__ = _codes(code, {})[(m.qualname, lineno)]
+    args = top.args
+    if args.defaults:
+        fn.__defaults__ = tuple(_eval(d, mod) for d in args.defaults)
+    if fn.__kwdefaults__:
+        fn.__kwdefaults__ = {
+            a.arg: _eval(d, mod)
+            for a, d in zip(args.kwonlyargs, args.kw_defaults, strict=True)
+            if d is not None
+        }
+
+
+def _eval(node, mod):
+    expr = ast.fix_missing_locations(ast.Expression(node))
+    return eval(compile(expr, mod.__file__, "eval"), vars(mod))  # noqa: S307
+
+
+class _Coverage:
+    """pytest plugin for the baseline run: which top-level functions of the mutated
+    module each test calls (setup and teardown included), by the line ranges of their
+    defs; written as JSON ``{nodeid: [qualname, ...]}``."""
+
+    def __init__(self, path: str, tops: list[tuple[int, int, str]], out: str):
+        self.path, self.tops, self.out, self.calls = path, tops, out, {}
+
+    def _top(self, line: int):
+        for first, last, qualname in self.tops:
+            if first <= line <= last:
+                return qualname
+        return None
+
+    def pytest_runtest_protocol(self, item, nextitem):
+        seen = set()
+        path = self.path
+
+        def profile(frame, event, arg):
+            if event == "call" and frame.f_code.co_filename == path:
+                seen.add(frame.f_code.co_firstlineno)
+
+        sys.setprofile(profile)
+        try:
+            yield
+        finally:
+            sys.setprofile(None)
+            self.calls[item.nodeid] = sorted(
+                {q for q in map(self._top, seen) if q is not None}
+            )
+
+    pytest_runtest_protocol.hookwrapper = True
+
+    def pytest_sessionfinish(self, session):
+        Path(self.out).write_text(json.dumps(self.calls))
+
+
+def _tops(module: str) -> list[tuple[int, int, str]]:
+    path = ROOT / "src" / "rlnotes" / f"{module}.py"
+    tree = ast.parse(path.read_text())
+    found = []
+    for stmt in tree.body:
+        defs = [(stmt, getattr(stmt, "name", ""))]
+        if isinstance(stmt, ast.ClassDef):
+            defs = [(d, f"{stmt.name}.{d.name}") for d in stmt.body]
+        for d, qualname in defs:
+            if isinstance(d, ast.FunctionDef | ast.AsyncFunctionDef):
+                first = d.decorator_list[0].lineno if d.decorator_list else d.lineno
+                found.append((first, d.end_lineno, qualname))
+    return found
+
+
+def _child(m: Mutant | None, tests: list[str], coverage: str | None = None) -> None:
+    """Runs in the forked child: apply ``m`` (None: baseline) and run pytest."""
+    code = 3
+    try:
+        import pytest
+
+        try:
+            if m is not None:
+                _apply(m)
+        except Exception as err:  # a bug of this runner, not a kill
+            print(f"cannot apply {m.describe()}: {err!r}", file=sys.stderr)
+            os._exit(APPLY_ERROR)
+        plugins = []
+        if coverage is not None:
+            module = Path(coverage).stem
+            path = str(ROOT / "src" / "rlnotes" / f"{module}.py")
+            plugins.append(_Coverage(path, _tops(module), coverage))
+        if not os.environ.get("MUTATE_VERBOSE"):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+            os.dup2(devnull, 2)
+        code = int(pytest.main([*tests, *PYTEST_ARGS], plugins=plugins))
+    except BaseException:  # noqa: BLE001  (a mutant that breaks the import is killed)
+        if os.environ.get("MUTATE_VERBOSE"):
+            import traceback
+
+            traceback.print_exc()
+        code = 4
+    finally:
+        os._exit(code)
+
+
+def _spawn(m, tests, coverage=None):
+    pid = os.fork()
+    if pid == 0:
+        _child(m, tests, coverage)
+    return pid
+
+
+def run_all(jobs, selected, timeout_factor=4.0):
+    equivalent = _equivalent()
+    rows = []
+    survivors = []
+    for module in selected:
+        files = [str(ROOT / "tests" / t) for t in MODULES[module]]
+        start = time.monotonic()
+        with tempfile.TemporaryDirectory() as tmp:
+            coverage = os.path.join(tmp, f"{module}.json")
+            pid = _spawn(None, files, coverage)
+            _, status = os.waitpid(pid, 0)
+            if os.waitstatus_to_exitcode(status) != 0:
+                sys.exit(f"{module}: the tests fail without any mutant; fix them first")
+            calls = json.loads(Path(coverage).read_text())
+        baseline = time.monotonic() - start
+        limit = max(30.0, timeout_factor * baseline)
+        todo = mutants(module)
+        running: dict[int, tuple[Mutant, float]] = {}
+        queue = []
+        for m in todo:
+            if m.key in equivalent:
+                m.status = "equivalent"
+                continue
+            # Only the tests that call the mutated function (all, for a constant).
+            m.tests = [
+                t for t, tops in calls.items() if m.top is None or m.qualname in tops
+            ]
+            if not m.tests:
+                m.status = "survived"  # no test even calls it
+            else:
+                queue.append(m)
+        while queue or running:
+            while queue and len(running) < jobs:
+                m = queue.pop(0)
+                running[_spawn(m, m.tests)] = (m, time.monotonic())
+            time.sleep(0.02)
+            for pid, (m, t0) in list(running.items()):
+                done, status = os.waitpid(pid, os.WNOHANG)
+                if done == 0:
+                    if time.monotonic() - t0 > limit:
+                        os.kill(pid, signal.SIGKILL)
+                        os.waitpid(pid, 0)
+                        m.status = "timeout"
+                        del running[pid]
+                    continue
+                code = os.waitstatus_to_exitcode(status)
+                if code == APPLY_ERROR:
+                    sys.exit(f"stopping: the runner could not apply {m.describe()}")
+                m.status = "survived" if code == 0 else "killed"
+                del running[pid]
+        counts = {s: sum(m.status == s for m in todo) for s in
+                  ("killed", "timeout", "survived", "equivalent")}  # fmt: skip
+        rows.append((module, len(todo), counts, time.monotonic() - start))
+        survivors += [m for m in todo if m.status == "survived"]
+        print(
+            f"  {module}: {len(todo)} mutants, {counts['survived']} survived "
+            f"({time.monotonic() - start:.0f} s)",
+            file=sys.stderr,
+            flush=True,
+        )
+    return rows, survivors, equivalent
+
+
+def _equivalent() -> dict[str, str]:
+    """The documented equivalent mutants: ``key  # reason`` per line."""
+    found = {}
+    if EQUIVALENT.exists():
+        for line in EQUIVALENT.read_text().splitlines():
+            if not line.strip() or line.startswith("#"):
+                continue
+            key, _, reason = line.partition("  # ")
+            if not reason.strip():
+                sys.exit(f"{EQUIVALENT.name}: no reason given for {key!r}")
+            found[key.strip()] = reason.strip()
+    return found
+
+
+def report(rows, survivors) -> None:
+    header = f"{'module':<10} {'mutants':>7} {'killed':>7} {'survived':>8} {'equiv.':>6} {'kill %':>7} {'time':>6}"  # noqa: E501
+    print(header)
+    print("-" * len(header))
+    total = {"n": 0, "killed": 0, "survived": 0, "equivalent": 0}
+    for module, n, c, seconds in rows:
+        killed = c["killed"] + c["timeout"]
+        counted = n - c["equivalent"]
+        pct = 100.0 * killed / counted if counted else 100.0
+        print(
+            f"{module:<10} {n:>7} {killed:>7} {c['survived']:>8} {c['equivalent']:>6} "
+            f"{pct:>6.1f}% {seconds:>5.0f}s"
+        )
+        total["n"] += n
+        total["killed"] += killed
+        total["survived"] += c["survived"]
+        total["equivalent"] += c["equivalent"]
+    counted = total["n"] - total["equivalent"]
+    pct = 100.0 * total["killed"] / counted if counted else 100.0
+    print("-" * len(header))
+    print(
+        f"{'total':<10} {total['n']:>7} {total['killed']:>7} {total['survived']:>8} "
+        f"{total['equivalent']:>6} {pct:>6.1f}%"
+    )
+    print("(killed includes timeouts; equivalent mutants are not counted in kill %)")
+    if survivors:
+        print("\nsurvivors (no unit test notices these changes):")
+        for m in survivors:
+            print(f"  {m.describe()}")
+            print(f"      key: {m.key}")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--modules", default=",".join(DEFAULT))
+    parser.add_argument(
+        "--jobs", type=int, default=int(os.environ.get("MUTATE_JOBS", 2))
+    )
+    parser.add_argument("--list", action="store_true", help="list the mutants and stop")
+    args = parser.parse_args(argv)
+    selected = [m.strip() for m in args.modules.split(",") if m.strip()]
+    unknown = [m for m in selected if m not in MODULES]
+    if unknown:
+        parser.error(f"unknown modules {unknown}; choose from {list(MODULES)}")
+    if args.list:
+        for module in selected:
+            for m in mutants(module):
+                print(m.key)
+        return 0
+    os.chdir(ROOT)
+    os.environ.setdefault("PYTHONHASHSEED", "0")
+    os.environ["MPLBACKEND"] = "Agg"
+    # Import once in the parent so that each forked child starts warm.
+    import gymnasium  # noqa: F401
+    import pytest  # noqa: F401
+    import scipy.sparse.csgraph  # noqa: F401
+
+    import rlnotes  # noqa: F401
+
+    for module in selected:
+        importlib.import_module(f"rlnotes.{module}")
+    rows, survivors, _ = run_all(max(1, args.jobs), selected)
+    report(rows, survivors)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
