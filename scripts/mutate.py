@@ -61,16 +61,7 @@ MODULES = {
 DEFAULT = list(MODULES)
 APPLY_ERROR = 99  # exit code of a child that could not install its mutant
 
-PYTEST_ARGS = [
-    "-x",
-    "-q",
-    "-p",
-    "no:cacheprovider",
-    "-p",
-    "no:randomly",
-    "-o",
-    "addopts=",
-]
+PYTEST_ARGS = ["-q", "-p", "no:cacheprovider", "-o", "addopts="]
 
 COMPARE = {
     ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,
@@ -379,51 +370,15 @@ def _eval(node, mod):
     return eval(compile(expr, mod.__file__, "eval"), vars(mod))  # noqa: S307
 
 
-class _Coverage:
-    """pytest plugin for the baseline run: which top-level functions of the mutated
-    module each test calls (setup and teardown included), by the line ranges of their
-    defs; written as JSON ``{nodeid: [qualname, ...]}``."""
-
-    def __init__(self, path: str, tops: list[tuple[int, int, str]], out: str):
-        self.path, self.tops, self.out, self.calls = path, tops, out, {}
-
-    def _top(self, line: int):
-        for first, last, qualname in self.tops:
-            if first <= line <= last:
-                return qualname
-        return None
-
-    def pytest_runtest_protocol(self, item, nextitem):
-        seen = set()
-        path = self.path
-
-        def profile(frame, event, arg):
-            if event == "call" and frame.f_code.co_filename == path:
-                seen.add(frame.f_code.co_firstlineno)
-
-        sys.setprofile(profile)
-        try:
-            yield
-        finally:
-            sys.setprofile(None)
-            self.calls[item.nodeid] = sorted(
-                {q for q in map(self._top, seen) if q is not None}
-            )
-
-    pytest_runtest_protocol.hookwrapper = True
-
-    def pytest_sessionfinish(self, session):
-        Path(self.out).write_text(json.dumps(self.calls))
-
-
 def _tops(module: str) -> list[tuple[int, int, str]]:
+    """(first line, last line, qualname) of each module-level function and method."""
     path = ROOT / "src" / "rlnotes" / f"{module}.py"
     tree = ast.parse(path.read_text())
     found = []
     for stmt in tree.body:
         defs = [(stmt, getattr(stmt, "name", ""))]
         if isinstance(stmt, ast.ClassDef):
-            defs = [(d, f"{stmt.name}.{d.name}") for d in stmt.body]
+            defs = [(d, f"{stmt.name}.{getattr(d, 'name', '')}") for d in stmt.body]
         for d, qualname in defs:
             if isinstance(d, ast.FunctionDef | ast.AsyncFunctionDef):
                 first = d.decorator_list[0].lineno if d.decorator_list else d.lineno
@@ -431,81 +386,160 @@ def _tops(module: str) -> list[tuple[int, int, str]]:
     return found
 
 
-def _child(m: Mutant | None, tests: list[str], coverage: str | None = None) -> None:
-    """Runs in the forked child: apply ``m`` (None: baseline) and run pytest."""
-    code = 3
-    try:
-        import pytest
+def _run_items(items) -> bool:
+    """Run pytest items (setup, call, teardown each); False at the first failure."""
+    from _pytest.runner import runtestprotocol
 
-        try:
-            if m is not None:
-                _apply(m)
-        except Exception as err:  # a bug of this runner, not a kill
-            print(f"cannot apply {m.describe()}: {err!r}", file=sys.stderr)
-            os._exit(APPLY_ERROR)
-        plugins = []
-        if coverage is not None:
-            module = Path(coverage).stem
-            path = str(ROOT / "src" / "rlnotes" / f"{module}.py")
-            plugins.append(_Coverage(path, _tops(module), coverage))
+    # ``nextitem`` as pytest passes it, so module-scoped fixtures are kept between
+    # consecutive tests of a module instead of being rebuilt for each.
+    for item, nextitem in zip(items, [*items[1:], None], strict=True):
+        reports = runtestprotocol(item, log=False, nextitem=nextitem)
+        if any(r.failed for r in reports):
+            return False
+    return True
+
+
+def _fork(work) -> int:
+    """Run ``work()`` in a child with its output discarded; its exit code is
+    0 when it returns True, 1 when False, 4 when it raises."""
+    pid = os.fork()
+    if pid:
+        return pid
+    code = 4
+    try:
         if not os.environ.get("MUTATE_VERBOSE"):
             devnull = os.open(os.devnull, os.O_WRONLY)
             os.dup2(devnull, 1)
             os.dup2(devnull, 2)
-        code = int(pytest.main([*tests, *PYTEST_ARGS], plugins=plugins))
-    except BaseException:  # noqa: BLE001  (a mutant that breaks the import is killed)
+        code = 0 if work() else 1
+    except SystemExit as stop:
+        code = stop.code if isinstance(stop.code, int) else 4
+    except BaseException:  # noqa: BLE001  (a mutant that breaks the code is killed)
         if os.environ.get("MUTATE_VERBOSE"):
             import traceback
 
             traceback.print_exc()
-        code = 4
     finally:
         os._exit(code)
 
 
-def _spawn(m, tests, coverage=None):
-    pid = os.fork()
-    if pid == 0:
-        _child(m, tests, coverage)
-    return pid
+def _instrument(module: str, hits: set) -> None:
+    """Make every function of ``module`` record its name in ``hits`` when called:
+    each def gets a first statement ``__mutate_hit__(name)`` (code swapped in as for
+    a mutant). Much cheaper than a profiler, which sees every call in numpy too."""
+    mod = importlib.import_module(f"rlnotes.{module}")
+    tree = ast.parse(Path(mod.__file__).read_text(), filename=mod.__file__)
+    names = {}
+    for stmt in tree.body:
+        defs = [(stmt, getattr(stmt, "name", ""))]
+        if isinstance(stmt, ast.ClassDef):
+            defs = [(d, f"{stmt.name}.{getattr(d, 'name', '')}") for d in stmt.body]
+        for d, qualname in defs:
+            if isinstance(d, ast.FunctionDef | ast.AsyncFunctionDef):
+                call = ast.Expr(
+                    ast.Call(
+                        ast.Name("__mutate_hit__", ast.Load()),
+                        [ast.Constant(f"{module}:{qualname}")],
+                        [],
+                    )
+                )
+                d.body.insert(0, ast.copy_location(call, d.body[0]))
+                first = d.decorator_list[0].lineno if d.decorator_list else d.lineno
+                names[(qualname, first)] = d
+    ast.fix_missing_locations(tree)
+    codes = _codes(compile(tree, mod.__file__, "exec"), {})
+    mod.__mutate_hit__ = hits.add
+    for key, fn in _functions(mod).items():
+        if key in codes and key in names:
+            fn.__code__ = codes[key]
 
 
-def run_all(jobs, selected, timeout_factor=4.0):
-    equivalent = _equivalent()
-    rows = []
-    survivors = []
+def _coverage(items, selected, out: str) -> bool:
+    """Baseline (in a child): run every item once and write, per item index, the
+    ``module:function`` names of the selected modules it calls."""
+    hits: set = set()
     for module in selected:
-        files = [str(ROOT / "tests" / t) for t in MODULES[module]]
-        start = time.monotonic()
+        _instrument(module, hits)
+    calls = []
+    from _pytest.runner import runtestprotocol
+
+    for item, nextitem in zip(items, [*items[1:], None], strict=True):
+        hits.clear()
+        reports = runtestprotocol(item, log=False, nextitem=nextitem)
+        if any(r.failed for r in reports):
+            print(f"baseline failure: {item.nodeid}", file=sys.__stderr__)
+            return False
+        calls.append(sorted(hits))
+    Path(out).write_text(json.dumps(calls))
+    return True
+
+
+class _Runner:
+    """pytest plugin: after collection, runs the whole mutation loop in place of
+    pytest's own test loop (items are collected once; each mutant is a fork)."""
+
+    def __init__(self, selected, jobs, timeout_factor=4.0):
+        self.selected, self.jobs, self.factor = selected, jobs, timeout_factor
+        self.rows, self.survivors, self.failed = [], [], None
+
+    def pytest_runtestloop(self, session):
+        items = list(session.items)
         with tempfile.TemporaryDirectory() as tmp:
-            coverage = os.path.join(tmp, f"{module}.json")
-            pid = _spawn(None, files, coverage)
+            out = os.path.join(tmp, "calls.json")
+            start = time.monotonic()
+            pid = _fork(lambda: _coverage(items, self.selected, out))
             _, status = os.waitpid(pid, 0)
             if os.waitstatus_to_exitcode(status) != 0:
-                sys.exit(f"{module}: the tests fail without any mutant; fix them first")
-            calls = json.loads(Path(coverage).read_text())
+                self.failed = "the tests fail without any mutant; fix them first"
+                return True
+            calls = json.loads(Path(out).read_text())
         baseline = time.monotonic() - start
-        limit = max(30.0, timeout_factor * baseline)
-        todo = mutants(module)
+        print(f"  baseline: {len(items)} tests, {baseline:.0f} s", file=sys.stderr)
+        limit = max(30.0, self.factor * baseline)
+        equivalent = _equivalent()
+        for module in self.selected:
+            t0 = time.monotonic()
+            files = set(MODULES[module])
+            todo = mutants(module)
+            queue = []
+            for m in todo:
+                if m.key in equivalent:
+                    m.status = "equivalent"
+                    continue
+                name = f"{module}:{m.qualname}"
+                m.tests = [
+                    item
+                    for item, hit in zip(items, calls, strict=True)
+                    if item.path.name in files and (m.top is None or name in hit)
+                ]
+                if m.tests:
+                    queue.append(m)
+                else:
+                    m.status = "survived"  # no test even calls it
+            self._run(queue, limit)
+            counts = {
+                s: sum(m.status == s for m in todo)
+                for s in ("killed", "timeout", "survived", "equivalent")
+            }
+            seconds = time.monotonic() - t0
+            self.rows.append((module, len(todo), counts, seconds))
+            self.survivors += [m for m in todo if m.status == "survived"]
+            print(
+                f"  {module}: {len(todo)} mutants, {counts['survived']} survived "
+                f"({seconds:.0f} s)",
+                file=sys.stderr,
+                flush=True,
+            )
+        return True
+
+    def _run(self, queue, limit):
         running: dict[int, tuple[Mutant, float]] = {}
-        queue = []
-        for m in todo:
-            if m.key in equivalent:
-                m.status = "equivalent"
-                continue
-            # Only the tests that call the mutated function (all, for a constant).
-            m.tests = [
-                t for t, tops in calls.items() if m.top is None or m.qualname in tops
-            ]
-            if not m.tests:
-                m.status = "survived"  # no test even calls it
-            else:
-                queue.append(m)
         while queue or running:
-            while queue and len(running) < jobs:
+            while queue and len(running) < self.jobs:
                 m = queue.pop(0)
-                running[_spawn(m, m.tests)] = (m, time.monotonic())
-            time.sleep(0.02)
+                pid = _fork(lambda m=m: _apply_and_run(m))
+                running[pid] = (m, time.monotonic())
+            time.sleep(0.01)
             for pid, (m, t0) in list(running.items()):
                 done, status = os.waitpid(pid, os.WNOHANG)
                 if done == 0:
@@ -520,17 +554,15 @@ def run_all(jobs, selected, timeout_factor=4.0):
                     sys.exit(f"stopping: the runner could not apply {m.describe()}")
                 m.status = "survived" if code == 0 else "killed"
                 del running[pid]
-        counts = {s: sum(m.status == s for m in todo) for s in
-                  ("killed", "timeout", "survived", "equivalent")}  # fmt: skip
-        rows.append((module, len(todo), counts, time.monotonic() - start))
-        survivors += [m for m in todo if m.status == "survived"]
-        print(
-            f"  {module}: {len(todo)} mutants, {counts['survived']} survived "
-            f"({time.monotonic() - start:.0f} s)",
-            file=sys.stderr,
-            flush=True,
-        )
-    return rows, survivors, equivalent
+
+
+def _apply_and_run(m: Mutant) -> bool:
+    try:
+        _apply(m)
+    except Exception as err:  # a bug of this runner, not a kill
+        print(f"cannot apply {m.describe()}: {err!r}", file=sys.__stderr__)
+        os._exit(APPLY_ERROR)
+    return _run_items(m.tests)
 
 
 def _equivalent() -> dict[str, str]:
@@ -601,15 +633,22 @@ def main(argv=None) -> int:
     os.environ["MPLBACKEND"] = "Agg"
     # Import once in the parent so that each forked child starts warm.
     import gymnasium  # noqa: F401
-    import pytest  # noqa: F401
+    import pytest
     import scipy.sparse.csgraph  # noqa: F401
 
     import rlnotes  # noqa: F401
 
     for module in selected:
         importlib.import_module(f"rlnotes.{module}")
-    rows, survivors, _ = run_all(max(1, args.jobs), selected)
-    report(rows, survivors)
+    files = sorted({t for m in selected for t in MODULES[m]})
+    runner = _Runner(selected, max(1, args.jobs))
+    pytest.main(
+        [*(str(ROOT / "tests" / f) for f in files), *PYTEST_ARGS], plugins=[runner]
+    )
+    if runner.failed:
+        print(runner.failed, file=sys.stderr)
+        return 1
+    report(runner.rows, runner.survivors)
     return 0
 
 
