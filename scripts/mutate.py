@@ -530,6 +530,9 @@ class _Runner:
                 file=sys.stderr,
                 flush=True,
             )
+            for m in todo:
+                if m.status == "survived":
+                    print(f"    survived: {m.describe()}", file=sys.stderr, flush=True)
         return True
 
     def _run(self, queue, limit):
