@@ -156,6 +156,19 @@ $(BENCH_STAMP): requirements-bench.lock | $(STAMP)
 bench: $(STAMP) $(BENCH_STAMP)
 	$(BIN)/python benchmarks/run.py $(BENCH_FLAGS)
 
+## Mutation testing (not part of `make test`) --------------------------------
+
+# How many small code changes (mutants) the unit tests catch, per core module:
+# scripts/mutate.py forks one child per mutant and runs only the tests that call
+# the mutated function. Equivalent mutants, with reasons, are listed in
+# scripts/mutate_equivalent.txt. MUTATE_MODULES=policies,dp runs some modules only.
+MUTATE_MODULES ?=
+MUTATE_JOBS ?= 2
+.PHONY: mutate
+mutate: $(STAMP)
+	$(BIN)/python scripts/mutate.py --jobs $(MUTATE_JOBS) \
+		$(if $(MUTATE_MODULES),--modules $(MUTATE_MODULES))
+
 ## Maintenance ---------------------------------------------------------------
 
 # Re-run every notebook; stored outputs are then what nbval checks. Each notebook
