@@ -104,7 +104,7 @@ slides-pdf: slides
 
 ## Tests ---------------------------------------------------------------------
 
-test: lint unit nbval book-strict slides slides-pdf browser
+test: lint unit nbval book-strict book-pdf slides slides-pdf browser
 
 lint: $(STAMP)
 	$(BIN)/ruff check $(LINT_PATHS)
