@@ -174,13 +174,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--html-dir", type=Path, default=HTML_DIR)
     args = parser.parse_args(argv)
-    missing = browser.missing_browser()
-    if missing:
-        if browser.browser_required():
-            print(f"book-pdf: cannot print the book: {missing}", file=sys.stderr)
-            return 1
-        print(f"book-pdf: SKIPPED, {missing}; the book has no PDF")
-        return 0
+    code = browser.unavailable("book-pdf", "the book has no PDF")
+    if code is not None:
+        return code
     start = time.perf_counter()
     out = print_book(args.html_dir)
     size = out.stat().st_size / 1024

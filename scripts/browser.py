@@ -8,6 +8,7 @@ and the tests see the pages exactly as an offline reader does.
 from __future__ import annotations
 
 import os
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from urllib.parse import urlsplit
@@ -41,6 +42,22 @@ def missing_browser() -> str | None:
     except ImportError:
         return "the playwright Python package is not installed (run `make venv`)"
     return None
+
+
+def unavailable(target: str, skipped: str) -> int | None:
+    """``None`` if Chromium can run; else say so and return the exit code.
+
+    Without Chromium a print target is skipped (exit 0, ``skipped`` says what is
+    left out), unless ``RLNOTES_REQUIRE_BROWSER=1`` makes it a failure (exit 1).
+    """
+    missing = missing_browser()
+    if missing is None:
+        return None
+    if browser_required():
+        print(f"{target}: cannot print: {missing}", file=sys.stderr)
+        return 1
+    print(f"{target}: SKIPPED, {missing}; {skipped}")
+    return 0
 
 
 def is_local(url: str) -> bool:

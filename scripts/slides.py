@@ -326,13 +326,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "build":
         build(args.html_dir)
         return 0
-    missing = browser.missing_browser()
-    if missing:
-        if browser.browser_required():
-            print(f"slides-pdf: cannot print the decks: {missing}", file=sys.stderr)
-            return 1
-        print(f"slides-pdf: SKIPPED, {missing}; the decks have no PDF handouts")
-        return 0
+    code = browser.unavailable("slides-pdf", "the decks have no PDF handouts")
+    if code is not None:
+        return code
     start = time.perf_counter()
     print_pdfs(args.html_dir)
     print(f"slides-pdf: done in {time.perf_counter() - start:.1f} s")
