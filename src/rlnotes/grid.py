@@ -38,6 +38,7 @@ import math
 import textwrap
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from numbers import Real
 from types import MappingProxyType
 from typing import NamedTuple
@@ -97,16 +98,11 @@ class GridLayout:
         """``(n_rows, n_cols)``."""
         return len(self.rows), len(self.rows[0])
 
-    @property
+    @cached_property
     def cells(self) -> tuple[Cell, ...]:
         """The non-wall cells in row-major order: the states of the MDP."""
-        n_rows, n_cols = self.shape
-        return tuple(
-            (r, c)
-            for r in range(n_rows)
-            for c in range(n_cols)
-            if (r, c) not in self.walls
-        )
+        r, c = np.nonzero(_char_array(self.rows) != WALL)
+        return tuple(zip(r.tolist(), c.tolist(), strict=True))
 
     def char(self, cell: Cell) -> str:
         """The map character of ``cell``."""
@@ -134,6 +130,11 @@ def _map_rows(text_map) -> tuple[str, ...]:
                 f"{len(rows[0])}"
             )
     return rows
+
+
+def _char_array(rows: tuple[str, ...]) -> np.ndarray:
+    """The map as an (n_rows, n_cols) array of one-character strings."""
+    return np.array(rows).view("U1").reshape(len(rows), len(rows[0]))
 
 
 def _reward(name: str, value) -> float:
@@ -183,10 +184,14 @@ def parse(text_map, terminals=None, teleports=None, wind=None) -> GridLayout:
     both = set(terminals) & set(teleports)
     if both:
         raise ValueError(f"characters {sorted(both)} are both terminals and teleports")
-    where: dict[str, list[Cell]] = {}
-    for r, row in enumerate(rows):
-        for c, ch in enumerate(row):
-            where.setdefault(ch, []).append((r, c))
+    chars = _char_array(rows)
+    symbols, counts = np.unique(chars, return_counts=True)
+    count = dict(zip(symbols.tolist(), counts.tolist(), strict=True))
+
+    def where(ch: str) -> list[Cell]:
+        """The cells of character ``ch``, row-major."""
+        r, c = np.nonzero(chars == ch)
+        return list(zip(r.tolist(), c.tolist(), strict=True))
 
     jumps = {}
     for ch, value in teleports.items():
@@ -196,30 +201,30 @@ def parse(text_map, terminals=None, teleports=None, wind=None) -> GridLayout:
                 f"got {value!r}"
             )
         dest, reward = value
-        if not isinstance(dest, str) or len(where.get(dest, [])) != 1:
+        if not isinstance(dest, str) or count.get(dest, 0) != 1:
             raise ValueError(
                 f"the destination {dest!r} of teleport {ch!r} must be a character that "
                 "appears exactly once in the map"
             )
         if dest == WALL:
             raise ValueError(f"teleport {ch!r} cannot lead into a wall")
-        jumps[ch] = (where[dest][0], _reward(f"teleports[{ch!r}] reward", reward))
+        jumps[ch] = (where(dest)[0], _reward(f"teleports[{ch!r}] reward", reward))
     destinations = {value[0] for value in teleports.values()}
 
     known = {WALL, FREE, START} | set(terminals) | set(teleports) | destinations
-    unknown = sorted(set(where) - known)
+    unknown = sorted(set(count) - known)
     if unknown:
         raise ValueError(
             f"unknown map characters {unknown}; use '#' wall, '.' free, 'S' start, or "
             "declare them in terminals or teleports"
         )
     for ch in [*terminals, *teleports]:
-        if ch not in where:
+        if ch not in count:
             raise ValueError(f"{ch!r} is declared but does not appear in the map")
-    starts = where.get(START, [])
+    starts = where(START)
     if len(starts) > 1:
         raise ValueError(f"the map has {len(starts)} start cells 'S'; at most one")
-    if len(where.get(WALL, [])) == n_rows * n_cols:
+    if count.get(WALL, 0) == n_rows * n_cols:
         raise ValueError("the map has only walls")
 
     if wind is None:
@@ -234,13 +239,13 @@ def parse(text_map, terminals=None, teleports=None, wind=None) -> GridLayout:
             )
 
     cell_terminals = {
-        cell: reward for ch, reward in terminals.items() for cell in where[ch]
+        cell: reward for ch, reward in terminals.items() for cell in where(ch)
     }
-    cell_teleports = {cell: jumps[ch] for ch in jumps for cell in where[ch]}
+    cell_teleports = {cell: jumps[ch] for ch in jumps for cell in where(ch)}
     return GridLayout(
         rows=rows,
         start=starts[0] if starts else None,
-        walls=frozenset(where.get(WALL, [])),
+        walls=frozenset(where(WALL)),
         terminals=MappingProxyType(cell_terminals),
         teleports=MappingProxyType(cell_teleports),
         wind=wind,
@@ -468,18 +473,18 @@ def _dynamics(layout: GridLayout, step_reward, off_grid_reward, slip):
     The vectorised twin of :func:`outcomes`, with the same arithmetic in the same
     order (``P[s, a, s'] += p`` and ``R[s, a] += p r`` per outcome), so the numbers
     are those of the loop; returns the CSR arrays of ``P``, ``R``, the reward data
-    aligned with ``P``'s entries and the terminal mask.
+    aligned with ``P``'s entries and the terminal mask. Each ``(s, a)`` has up to
+    three outcomes ("slots", in the loop's order); they are sorted by next state
+    and equal next states merged, all as whole-column numpy operations.
     """
     if off_grid_reward is None:
         off_grid_reward = step_reward
     n_rows, n_cols = layout.shape
-    cells = layout.cells
-    S, A = len(cells), len(ACTIONS)
-    rr = np.array([r for r, _ in cells], dtype=np.int64)
-    cc = np.array([c for _, c in cells], dtype=np.int64)
+    wall = _char_array(layout.rows) == WALL
+    rr, cc = np.nonzero(~wall)
+    S, A = len(rr), len(ACTIONS)
     index = np.full((n_rows, n_cols), -1, dtype=np.int64)
     index[rr, cc] = np.arange(S)
-    wall = index < 0
     exit_reward = np.full((n_rows, n_cols), np.nan)
     for (r, c), value in layout.terminals.items():
         exit_reward[r, c] = value
@@ -493,64 +498,71 @@ def _dynamics(layout: GridLayout, step_reward, off_grid_reward, slip):
         blocked[inside] = wall[r1[inside], c1[inside]]
         return np.where(blocked, r, r1), np.where(blocked, c, c1), blocked
 
-    # Up to three outcomes per (s, a), accumulated into slots in their order.
-    slot_t = np.full((S, A, 3), -1, dtype=np.int64)
-    slot_p = np.zeros((S, A, 3))
-    slot_pr = np.zeros((S, A, 3))
+    # Slot k of every (s, a): next state, p and p * r, as (k, S, A) arrays.
+    weights = [p for p in (1.0 - slip, slip / 2, slip / 2) if p != 0]
+    w = len(weights)
+    nxt = np.empty((w, S, A), dtype=np.int64)
+    prob = np.zeros((w, S, A))
+    paid = np.zeros((w, S, A))
     R = np.zeros((S, A))
     for a, action in enumerate(ACTIONS):
         side = _PERPENDICULAR[action]
-        for direction, p in (
-            (action, 1.0 - slip),
-            (side[0], slip / 2),
-            (side[1], slip / 2),
-        ):
-            if p == 0:
-                continue
+        directions = [
+            d
+            for d, p in ((action, 1.0 - slip), (side[0], slip / 2), (side[1], slip / 2))
+            if p != 0
+        ]
+        for k, (direction, p) in enumerate(zip(directions, weights, strict=True)):
             r1, c1, blocked = slide(rr, cc, *MOVES[direction])
             for level in range(1, int(wind.max(initial=0)) + 1):
                 r2, c2, _ = slide(r1, c1, -1, 0)
                 gust = wind >= level
                 r1, c1 = np.where(gust, r2, r1), np.where(gust, c2, c1)
-            t = index[r1, c1]
             exit_r = exit_reward[r1, c1]
             reward = np.where(
                 ~np.isnan(exit_r),
                 exit_r,
                 np.where(blocked, off_grid_reward, step_reward),
             )
-            same = slot_t[:, a] == t[:, None]
-            free = slot_t[:, a] < 0
-            j = np.where(same.any(axis=1), same.argmax(axis=1), free.argmax(axis=1))
-            rows = np.arange(S)
-            slot_t[rows, a, j] = t
-            slot_p[rows, a, j] += p
-            slot_pr[rows, a, j] += p * reward
+            nxt[k, :, a] = index[r1, c1]
+            prob[k, :, a] = 0.0 + p
+            paid[k, :, a] = 0.0 + p * reward
             R[:, a] += p * reward
+    used = np.ones((w, S, A), dtype=bool)
     # Teleports send every action to the destination; terminals are absorbing.
     for (r, c), (destination, reward) in layout.teleports.items():
         s = index[r, c]
-        slot_t[s], slot_p[s], slot_pr[s] = -1, 0.0, 0.0
-        slot_t[s, :, 0] = index[destination]
-        slot_p[s, :, 0] = 1.0
-        slot_pr[s, :, 0] = 1.0 * reward
+        used[1:, s] = False
+        nxt[0, s], prob[0, s], paid[0, s] = index[destination], 1.0, 1.0 * reward
         R[s] = 0.0 + 1.0 * reward
-    slot_t[terminal], slot_p[terminal], slot_pr[terminal] = -1, 0.0, 0.0
-    slot_t[terminal, :, 0] = np.flatnonzero(terminal)[:, None]
-    slot_p[terminal, :, 0] = 1.0
+    used[1:, terminal] = False
+    nxt[0, terminal] = np.flatnonzero(terminal)[:, None]
+    prob[0, terminal], paid[0, terminal] = 1.0, 0.0
     R[terminal] = 0.0
-    # CSR rows s*A + a, columns sorted.
-    slot_t, slot_p, slot_pr = (x.reshape(S * A, 3) for x in (slot_t, slot_p, slot_pr))
-    used = slot_t >= 0
-    order = np.argsort(np.where(used, slot_t, S), axis=1, kind="stable")
-    take = np.take_along_axis
-    slot_t, slot_p, slot_pr = (
-        take(x, order, axis=1) for x in (slot_t, slot_p, slot_pr)
-    )
-    used = take(used, order, axis=1)
+    # Sort each row's slots by next state (unused last): a stable bubble network
+    # of compare-swaps; then add each slot into the first of its equal run, in
+    # slot order, as the loop's ``+=`` does.
+    key = [np.where(u, t, S).ravel() for u, t in zip(used, nxt, strict=True)]
+    prob = [x.ravel() for x in prob]
+    paid = [x.ravel() for x in paid]
+    for i, j in {1: (), 2: ((0, 1),), 3: ((0, 1), (1, 2), (0, 1))}[w]:
+        swap = key[i] > key[j]
+        for x in (key, prob, paid):
+            x[i], x[j] = np.where(swap, x[j], x[i]), np.where(swap, x[i], x[j])
+    head = np.zeros(S * A, dtype=np.int64)
+    live = [key[0] < S]
+    for k in range(1, w):
+        same = key[k] == key[k - 1]
+        for h in range(k):
+            into = same & (head == h)
+            for x in (prob, paid):
+                x[h] = np.where(into, x[h] + x[k], x[h])
+        head = np.where(same, head, k)
+        live.append(~same & (key[k] < S))
+    live = np.stack(live, axis=1)
     indptr = np.zeros(S * A + 1, dtype=np.int64)
-    np.cumsum(used.sum(axis=1), out=indptr[1:])
-    data = slot_p[used]
-    P = _CSR.build(indptr, slot_t[used], data, (S * A, S))
-    reward = slot_pr[used] / data
+    np.cumsum(live.sum(axis=1), out=indptr[1:])
+    data = np.stack(prob, axis=1)[live]
+    P = _CSR.build(indptr, np.stack(key, axis=1)[live], data, (S * A, S))
+    reward = np.stack(paid, axis=1)[live] / data
     return P, R, reward, terminal

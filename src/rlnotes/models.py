@@ -115,6 +115,11 @@ class _CSR(NamedTuple):
         _csr_matvec()(*self.shape, self.indptr, self.indices, self.data, x, y)
         return y
 
+    def accumulate(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``y += M @ x`` in place (each row summed onto ``y`` in column order)."""
+        _csr_matvec()(*self.shape, self.indptr, self.indices, self.data, x, y)
+        return y
+
     def select_rows(self, rows: np.ndarray) -> _CSR:
         """The matrix of the given rows, in that order."""
         lo, hi = self.indptr[rows], self.indptr[rows + 1]
