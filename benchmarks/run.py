@@ -2,12 +2,17 @@
 
 Not a test: it times, in one process, each case side by side with interleaved
 repeats and reports medians. Every value iteration stops on the same rule,
-``max_s |V_{k+1}(s) - V_k(s)| < 1e-8`` with gamma 0.95 (pymdptoolbox's own rule is
-the span of ``V_{k+1} - V_k``; we set its threshold to 1e-8 too). The *floor* is
+``max_s |V_{k+1}(s) - V_k(s)| < 1e-8`` with gamma 0.95, except pymdptoolbox's,
+whose own rule (the span of ``V_{k+1} - V_k``) stops far earlier: it runs exactly
+rlnotes' number of sweeps instead. The *floor* is
 the number of sweeps rlnotes needed times one bare sweep
 ``(R + gamma * (P_csr @ V)).reshape(S, A).max(1)``; for policy iteration it is
 the number of evaluations times one ``spsolve`` of ``I - gamma P_pi`` plus one
-sweep. Writes the table to ``benchmarks/results.md`` (the README's "Benchmarks").
+sweep. Only the solve is timed: each library's model is built beforehand (for
+pymdptoolbox that skips its constructor's input check and iteration bound, Python
+loops over the states that take O(S * nnz) on sparse input). The grid rows also
+build the grid and solve it in a fresh process, for time and peak memory.
+Writes the table to ``benchmarks/results.md`` and into the README.
 
 Usage: ``python benchmarks/run.py [--repeats N] [--quick]``.
 """
@@ -23,6 +28,7 @@ import os
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 import platform  # noqa: E402
+import re  # noqa: E402
 import statistics  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
@@ -31,30 +37,20 @@ from collections.abc import Callable  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
+import scipy  # noqa: E402
 import scipy.sparse as sp  # noqa: E402
 import scipy.sparse.linalg as spla  # noqa: E402
 
 import rlnotes as rl  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
+README = HERE.parent / "README.md"
 GAMMA = 0.95
 TOL = 1e-8
-#: A peer whose single run takes longer than this (s) is not repeated.
+#: A solver whose single run takes longer than this (s) is not repeated.
 BUDGET = 30.0
-#: Cases a peer is not run on, with the reason shown in the table. pymdptoolbox
-#: loops over the actions with scipy.sparse products and checks its input in
-#: Python: a first full run measured 788 s for forest S=1e4 on this machine.
-_SLOW = "not run: > 10 min here (788 s measured for forest S=10000)"
-SKIP = {
-    ("pymdptoolbox", case): _SLOW
-    for case in (
-        "forest S=10000, VI",
-        "random sparse S=10000 (<= 5 successors), VI",
-        "random sparse S=100000 (<= 5 successors), VI",
-        "100x100 grid via rl.grid.build (S=10000), build + VI",
-        "300x300 grid via rl.grid.build (S=90000), build + VI",
-    )
-}
+PEERS = ("rlnotes", "pymdptoolbox", "quantecon", "floor")
+RATIOS = ("floor", "pymdptoolbox", "quantecon")
 
 
 # --- models ------------------------------------------------------------------------
@@ -93,16 +89,33 @@ def random_sparse(S: int, A: int = 3, successors: int = 5, seed: int = 0):
 
 
 def open_grid(n: int):
+    """An n x n slippery grid, -1 a step, the goal in the far corner."""
     rows = ["S" + "." * (n - 1)] + ["." * n] * (n - 2) + ["." * (n - 1) + "G"]
     return rl.grid.build(
         rows, step_reward=-1.0, terminals={"G": 0.0}, slip=0.2, gamma=GAMMA
     )
 
 
-# --- solvers ---------------------------------------------------------------------
+def mdp_cases(quick: bool) -> list[tuple[str, Callable, str, bool]]:
+    """``(name, make (P, R), method, pymdptoolbox gets dense arrays)``."""
+    f1, f2, f3, r1, r2 = (
+        (50, 200, 1000, 1000, 5000) if quick else (100, 1000, 10_000, 10_000, 100_000)
+    )
+    rand = "random sparse S={} (<= 5 successors), VI"
+    return [
+        (f"forest S={f1}, VI", lambda: forest(f1), "vi", True),
+        (f"forest S={f2}, VI", lambda: forest(f2), "vi", True),
+        (f"forest S={f2}, PI", lambda: forest(f2), "pi", True),
+        (f"forest S={f3}, VI", lambda: forest(f3), "vi", False),
+        (rand.format(r1), lambda: random_sparse(r1), "vi", False),
+        (rand.format(r2), lambda: random_sparse(r2), "vi", False),
+    ]
 
 
-def floor_vi(P, R, sweeps: int) -> Callable[[], None]:
+# --- solvers: each factory returns a fresh zero-argument run (only it is timed) ----
+
+
+def floor_vi(P, R, sweeps: int) -> Callable[[], Callable[[], None]]:
     S, A = R.shape
     flat = R.ravel()
 
@@ -111,10 +124,10 @@ def floor_vi(P, R, sweeps: int) -> Callable[[], None]:
         for _ in range(sweeps):
             V = (flat + GAMMA * (P @ V)).reshape(S, A).max(1)
 
-    return run
+    return lambda: run
 
 
-def floor_pi(P, R, pi_actions, evaluations: int) -> Callable[[], None]:
+def floor_pi(P, R, pi_actions, evaluations: int) -> Callable[[], Callable[[], None]]:
     S, A = R.shape
     rows = np.arange(S) * A + pi_actions
     P_pi, R_pi = P[rows], R.ravel()[rows]
@@ -126,30 +139,43 @@ def floor_pi(P, R, pi_actions, evaluations: int) -> Callable[[], None]:
             V = spla.spsolve(M, R_pi)
             (flat + GAMMA * (P @ V)).reshape(S, A).max(1)
 
-    return run
+    return lambda: run
 
 
-def mdptoolbox_solver(P, R, method: str, dense: bool):
+def rlnotes_solver(mdp, method: str) -> Callable[[], Callable[[], object]]:
+    if method == "vi":
+        return lambda: lambda: rl.dp.value_iteration(mdp, theta=TOL)
+    return lambda: lambda: rl.dp.policy_iteration(mdp)
+
+
+def mdptoolbox_solver(P, R, method: str, dense: bool, sweeps: int):
+    """pymdptoolbox's own ``run()``. Value iteration is set up without its
+    constructor (whose iteration bound alone is O(S * nnz) on sparse input) and
+    runs exactly ``sweeps`` sweeps, rlnotes' number: its span rule would stop
+    much earlier (at 65 sweeps instead of 350 on random sparse S=5000)."""
     import mdptoolbox.mdp as mdp
 
     S, A = R.shape
     P = sp.csr_array(P)
     per_action = [P[a::A] for a in range(A)]
     if dense:
-        per_action = np.array([m.toarray() for m in per_action])
+        per_action = [m.toarray() for m in per_action]
     else:
         per_action = [sp.csr_matrix(m) for m in per_action]
+    rewards = tuple(np.ascontiguousarray(R[:, a]) for a in range(A))
 
-    def run():
-        if method == "vi":
-            solver = mdp.ValueIteration(per_action, R, GAMMA, max_iter=10**6)
-            solver.thresh, solver.max_iter = TOL, 10**6
-        else:
-            solver = mdp.PolicyIteration(per_action, R, GAMMA, max_iter=10**6)
-        solver.run()
-        return solver
+    def prepare():
+        if method == "pi":
+            P_in = np.array(per_action) if dense else per_action
+            return mdp.PolicyIteration(P_in, R, GAMMA, max_iter=10**6).run
+        solver = object.__new__(mdp.ValueIteration)
+        solver.S, solver.A, solver.discount = S, A, GAMMA
+        solver.P, solver.R = tuple(per_action), rewards
+        solver.V, solver.iter, solver.verbose = np.zeros(S), 0, False
+        solver.thresh, solver.max_iter = -np.inf, sweeps
+        return solver.run
 
-    return run
+    return prepare
 
 
 def quantecon_solver(P, R, method: str):
@@ -165,33 +191,33 @@ def quantecon_solver(P, R, method: str):
             return ddp.solve("value_iteration", epsilon=epsilon, max_iter=10**7)
         return ddp.solve("policy_iteration", max_iter=10**6)
 
-    return run
+    return lambda: run
 
 
 # --- timing ---------------------------------------------------------------------
 
 
-def measure(runs: dict[str, Callable], repeats: int) -> dict[str, object]:
+def measure(factories: dict[str, Callable], repeats: int) -> dict[str, object]:
     """Median seconds of each run, interleaved; an exception is recorded instead."""
-    times: dict[str, list[float]] = {name: [] for name in runs}
+    times: dict[str, list[float]] = {name: [] for name in factories}
     failed: dict[str, str] = {}
     for r in range(repeats):
-        for name, run in runs.items():
+        for name, prepare in factories.items():
             if name in failed or (r > 0 and times[name] and times[name][0] > BUDGET):
                 continue
-            t = time.perf_counter()
             try:
+                run = prepare()
+                t = time.perf_counter()
                 run()
+                times[name].append(time.perf_counter() - t)
             except Exception as err:  # a peer that cannot run: say so in the table
                 failed[name] = f"{type(err).__name__}: {str(err)[:60]}"
-                continue
-            times[name].append(time.perf_counter() - t)
-    return {name: failed.get(name) or statistics.median(times[name]) for name in runs}
+    return {n: failed.get(n) or statistics.median(times[n]) for n in factories}
 
 
 def fmt(x) -> str:
     if isinstance(x, str):
-        return x if x.startswith("not run") else f"fails ({x})"
+        return f"fails ({x})"
     if x is None:
         return ""
     return f"{x:.3g} s" if x >= 1e-3 else f"{x * 1e3:.3g} ms"
@@ -203,70 +229,39 @@ def ratio(a, b) -> str:
     return "n/a"
 
 
-def mdp_cases(quick: bool):
-    sizes = dict(
-        forest_small=1000, forest_big=10_000, rand_small=10_000, rand_big=100_000
-    )
-    if quick:
-        sizes = dict(forest_small=200, forest_big=1000, rand_small=1000, rand_big=5000)
-    yield (
-        f"forest S={sizes['forest_small']}, VI",
-        forest(sizes["forest_small"]),
-        "vi",
-        True,
-    )
-    yield (
-        f"forest S={sizes['forest_small']}, PI",
-        forest(sizes["forest_small"]),
-        "pi",
-        True,
-    )
-    yield (
-        f"forest S={sizes['forest_big']}, VI",
-        forest(sizes["forest_big"]),
-        "vi",
-        False,
-    )
-    yield (
-        f"random sparse S={sizes['rand_small']} (<= 5 successors), VI",
-        random_sparse(sizes["rand_small"]),
-        "vi",
-        False,
-    )
-    yield (
-        f"random sparse S={sizes['rand_big']} (<= 5 successors), VI",
-        random_sparse(sizes["rand_big"]),
-        "vi",
-        False,
-    )
+def table_row(case: str, sweeps: int, factories: dict, repeats: int, **extra):
+    """Time ``factories`` side by side; the row of the table, printed as it is done."""
+    row = measure(factories, repeats)
+    row.update(extra, case=case, iterations=sweeps)
+    shown = ", ".join(f"{k} {fmt(row.get(k))}" for k in PEERS)
+    print(f"  {case}: {shown}" + (f" ({row['note']})" if "note" in row else ""))
+    return row
+
+
+def peers(P, R, method: str, dense_peer: bool, sweeps: int) -> dict:
+    return {
+        "pymdptoolbox": mdptoolbox_solver(P, R, method, dense_peer, sweeps),
+        "quantecon": quantecon_solver(P, R, method),
+    }
 
 
 def run_mdp_cases(repeats: int, quick: bool) -> list[dict]:
     table = []
-    for name, (P, R), method, dense_peer in mdp_cases(quick):
+    for name, make, method, dense_peer in mdp_cases(quick):
+        P, R = make()
         mdp = rl.MDP(P, R, GAMMA)
+        ours = rlnotes_solver(mdp, method)
+        probe = ours()()
         if method == "vi":
-            probe = rl.dp.value_iteration(mdp, theta=TOL)
-            ours = lambda mdp=mdp: rl.dp.value_iteration(mdp, theta=TOL)  # noqa: E731
             floor = floor_vi(P, R, probe.iterations)
         else:
-            probe = rl.dp.policy_iteration(mdp)
-            ours = lambda mdp=mdp: rl.dp.policy_iteration(mdp)  # noqa: E731
             floor = floor_pi(P, R, probe.policy.argmax(1), probe.iterations)
-        runs = {
+        factories = {
             "rlnotes": ours,
-            "pymdptoolbox": mdptoolbox_solver(P, R, method, dense_peer),
-            "quantecon": quantecon_solver(P, R, method),
-            "floor": floor,
+            **peers(P, R, method, dense_peer, probe.iterations),
         }
-        skipped = {k: SKIP[k, name] for k in runs if (k, name) in SKIP}
-        result = measure({k: v for k, v in runs.items() if k not in skipped}, repeats)
-        result.update(skipped)
-        result.update(case=name, iterations=probe.iterations)
-        table.append(result)
-        print(
-            f"  {name}: " + ", ".join(f"{k} {fmt(result[k])}" for k in runs), flush=True
-        )
+        factories["floor"] = floor
+        table.append(table_row(name, probe.iterations, factories, repeats))
     return table
 
 
@@ -286,8 +281,8 @@ print(built, total, result.iterations, rss)
 
 
 def run_grid_cases(repeats: int, quick: bool) -> list[dict]:
-    """Build + solve in a fresh process each repeat (time and peak memory); the
-    peers and the floor solve the same P_sa in this process."""
+    """Build + solve in a fresh process each repeat (time and peak memory), then
+    the solve side by side with the peers and the floor on the same ``P_sa``."""
     table = []
     for n in (30, 60) if quick else (100, 300):
         samples = []
@@ -304,88 +299,41 @@ def run_grid_cases(repeats: int, quick: bool) -> list[dict]:
         )
         mdp = open_grid(n)
         P, R = mdp.P_sa, np.asarray(mdp.R)
-        runs = {
-            "pymdptoolbox": mdptoolbox_solver(P, R, "vi", False),
-            "quantecon": quantecon_solver(P, R, "vi"),
-            "floor": floor_vi(P, R, int(sweeps)),
+        factories = {
+            "rlnotes": rlnotes_solver(mdp, "vi"),
+            **peers(P, R, "vi", False, int(sweeps)),
         }
-        case = f"{n}x{n} grid via rl.grid.build (S={n * n}), build + VI"
-        skipped = {k: SKIP[k, case] for k in runs if (k, case) in SKIP}
-        result = measure({k: v for k, v in runs.items() if k not in skipped}, repeats)
-        result.update(skipped)
-        result.update(
-            case=case,
-            rlnotes=total,
-            iterations=int(sweeps),
-            note=f"build {built:.2f} s, peak RSS {rss_kb / 1024:.0f} MB",
+        factories["floor"] = floor_vi(P, R, int(sweeps))
+        note = (
+            f"fresh process: build {built:.2f} s + VI {total - built:.2f} s = "
+            f"{total:.2f} s, peak RSS {rss_kb / 1024:.0f} MB"
         )
-        table.append(result)
-        print(
-            f"  {result['case']}: rlnotes {fmt(total)} ({result['note']})", flush=True
-        )
+        case = f"{n}x{n} grid via rl.grid.build (S={n * n}), VI"
+        table.append(table_row(case, int(sweeps), factories, repeats, note=note))
     return table
 
 
-# --- hooks filled by the learning-loop work -----------------------------------------
-
-
 def learning_loop(repeats: int, quick: bool) -> list[str]:
-    """Q-learning on CliffWalking-v1: rlnotes' run_episodes, a minimal numpy loop,
-    and the bare environment (random actions), in steps per second."""
+    """Q-learning on CliffWalking-v1 (``benchmarks/loop.py``'s three loops):
+    rlnotes' run_episodes, the minimal numpy loop and the bare environment."""
     import gymnasium as gym
+    import loop
 
-    episodes = 50 if quick else 300
-    alpha, eps = 0.5, 0.1
-
-    def ours():
-        env = gym.make("CliffWalking-v1")
-        agent = rl.agents.QLearningAgent(alpha, 1.0, n_actions=4, epsilon=eps, seed=0)
-        return int(rl.run_episodes(agent, env, episodes, seed=0)["steps"].sum())
-
-    def minimal():
-        env = gym.make("CliffWalking-v1")
-        rng = np.random.default_rng(0)
-        Q = np.zeros((48, 4))
-        steps = 0
-        for i in range(episodes):
-            s, _ = env.reset(seed=0 if i == 0 else None)
-            done = False
-            while not done:
-                q = Q[s]
-                a = (
-                    int(rng.integers(4))
-                    if rng.random() < eps
-                    else int(rng.choice(np.flatnonzero(q == q.max())))
-                )
-                s1, r, term, trunc, _ = env.step(a)
-                Q[s, a] += alpha * (r + (0.0 if term else Q[s1].max()) - Q[s, a])
-                s, done, steps = s1, term or trunc, steps + 1
-        return steps
-
-    n_env = 20_000 if quick else 100_000
-
-    def bare():
-        env = gym.make("CliffWalking-v1")
-        actions = np.random.default_rng(0).integers(4, size=n_env).tolist()
-        env.reset(seed=0)
-        for a in actions:
-            _, _, term, trunc, _ = env.step(a)
-            if term or trunc:
-                env.reset()
-        return n_env
-
-    rates = {}
-    for name, run in (
-        ("rlnotes run_episodes", ours),
-        ("minimal numpy loop", minimal),
-        ("bare env (random actions)", bare),
-    ):
-        samples = []
-        for _ in range(repeats):
-            t = time.perf_counter()
-            steps = run()
-            samples.append(steps / (time.perf_counter() - t))
-        rates[name] = statistics.median(samples)
+    episodes, n_env = (50, 20_000) if quick else (300, 100_000)
+    env = gym.make(loop.ENV_ID)
+    loop.rlnotes_run(env, 2, 0)  # warm up: the first call imports pandas
+    runs = {
+        "rlnotes run_episodes": lambda k: loop.timed(
+            loop.rlnotes_run, env, episodes, k
+        ),
+        "minimal numpy loop": lambda k: loop.timed(loop.minimal, env, episodes, k),
+        "bare env (random actions)": lambda k: loop.timed(loop.floor, env, n_env, k),
+    }
+    rates = {name: [] for name in runs}
+    for k in range(repeats):  # interleaved, so drifting load hits all three
+        for name, run in runs.items():
+            rates[name].append(run(k))
+    rates = {name: statistics.median(r) for name, r in rates.items()}
     base = rates["minimal numpy loop"]
     return [
         "| loop (CliffWalking-v1, Q-learning) | steps/s | / minimal loop |",
@@ -394,21 +342,54 @@ def learning_loop(repeats: int, quick: bool) -> list[str]:
     ]
 
 
-def import_time(repeats: int) -> list[str]:
-    """``import rlnotes`` in a fresh interpreter, minus the interpreter's start-up."""
+def import_time(n: int = 11) -> list[str]:
+    """Wall time of fresh interpreters (``.pyc`` files written and used), 11
+    interleaved runs each: ``import rlnotes`` and, for scale, what it builds on."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    codes = {
+        "`import rlnotes`": "import rlnotes",
+        "`import numpy`": "import numpy",
+        "`import numpy, gymnasium`": "import numpy, gymnasium",
+        "`python -c pass`": "pass",
+    }
 
     def wall(code):
         t = time.perf_counter()
-        subprocess.run([sys.executable, "-c", code], check=True)
+        subprocess.run([sys.executable, "-c", code], check=True, env=env)
         return time.perf_counter() - t
 
-    n = max(3, repeats)
-    base = statistics.median(wall("pass") for _ in range(n))
-    full = statistics.median(wall("import rlnotes") for _ in range(n))
-    return [f"`import rlnotes`: {full - base:.2f} s (median of {n}, start-up excluded)"]
+    for code in codes.values():
+        wall(code)  # writes the bytecode caches
+    times = {label: [] for label in codes}
+    for _ in range(n):
+        for label, code in codes.items():
+            times[label].append(wall(code))
+    return [
+        f"| start-up (fresh process, {n} runs) | min | median |",
+        "|---|---|---|",
+        *(
+            f"| {label} | {min(t):.2f} s | {statistics.median(t):.2f} s |"
+            for label, t in times.items()
+        ),
+    ]
 
 
 # --- report ---------------------------------------------------------------------------
+
+
+def write_readme(text: str) -> None:
+    """Copy the results between the README's ``benchmarks/results.md`` markers."""
+    start, end = (
+        "<!-- benchmarks/results.md -->\n",
+        "<!-- end benchmarks/results.md -->",
+    )
+    readme = README.read_text()
+    pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), re.S)
+    if not pattern.search(readme):
+        print("README.md has no benchmarks/results.md markers; not updated")
+        return
+    body = text.split("\n", 2)[2]  # without the "do not edit" line
+    README.write_text(pattern.sub(lambda _: start + body + end, readme))
 
 
 def main(argv=None) -> None:
@@ -416,13 +397,15 @@ def main(argv=None) -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--quick", action="store_true", help="small sizes (smoke run)")
     args = parser.parse_args(argv)
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    load = os.getloadavg()[0]
     print(f"make bench: {args.repeats} interleaved repeats, medians", flush=True)
-    rows = run_mdp_cases(args.repeats, args.quick) + run_grid_cases(
-        args.repeats, args.quick
-    )
+    start = time.perf_counter()
+    quantecon_solver(*forest(10), "vi")()()  # compiles QuantEcon's numba code
+    rows = run_mdp_cases(args.repeats, args.quick)
+    rows += run_grid_cases(args.repeats, args.quick)
     loop = learning_loop(args.repeats, args.quick)
-    start = import_time(args.repeats)
+    imports = import_time()
+    load_end = os.getloadavg()[0]
     import mdptoolbox  # noqa: F401  (versions for the record)
     import quantecon
 
@@ -433,49 +416,52 @@ def main(argv=None) -> None:
     ]
     for r in rows:
         lines.append(
-            f"| {r['case']} | {r['iterations']} | {fmt(r['rlnotes'])} "
-            f"| {fmt(r['pymdptoolbox'])} | {fmt(r['quantecon'])} | {fmt(r['floor'])} "
-            f"| {ratio(r['rlnotes'], r['floor'])} "
-            f"| {ratio(r['rlnotes'], r['pymdptoolbox'])} "
-            f"| {ratio(r['rlnotes'], r['quantecon'])} |"
+            f"| {r['case']} | {r['iterations']} | "
+            + " | ".join(fmt(r[k]) for k in PEERS)
+            + " | "
+            + " | ".join(ratio(r["rlnotes"], r[k]) for k in RATIOS)
+            + " |"
         )
-    notes = [r for r in rows if r.get("note")]
     conditions = (
-        f"Conditions: {platform.machine()}, {os.cpu_count()} cores, load average "
-        f"{load:.1f} at the start (a shared machine: numbers are noisy), one BLAS "
-        f"thread; Python "
-        f"{platform.python_version()}, numpy {np.__version__}, scipy "
-        f"{sp.__name__ and __import__('scipy').__version__}, rlnotes "
-        f"{rl.__version__}, QuantEcon {quantecon.__version__}; "
-        f"{args.repeats} interleaved repeats, medians"
+        f"Conditions: {platform.machine()}, {os.cpu_count()} cores shared with "
+        f"other jobs, load average {load:.1f} at the start and {load_end:.1f} at "
+        "the end, so absolute times are inflated and noisy; the ratios, measured "
+        "side by side in one process with interleaved repeats, are the meaningful "
+        f"part. One BLAS thread; Python {platform.python_version()}, numpy "
+        f"{np.__version__}, scipy {scipy.__version__}, rlnotes {rl.__version__}, "
+        f"QuantEcon {quantecon.__version__}; {args.repeats} repeats, medians"
         + (" (--quick sizes)" if args.quick else "")
-        + "."
+        + f"; the whole run took {time.perf_counter() - start:.0f} s."
     )
     text = "\n".join(
         [
             "<!-- written by `make bench` (benchmarks/run.py); do not edit -->",
             "",
-            "Value iteration stops at max|V_{k+1} - V_k| < 1e-8 (pymdptoolbox: span "
-            "< 1e-8), gamma 0.95. Policy iteration runs until the policy is stable. "
-            "The floor is sweeps x one `(R + gamma * (P_csr @ V)).reshape(S, A)"
-            ".max(1)` (PI: evaluations x one `spsolve` + one sweep). Grid rows: "
-            "rlnotes builds and solves in a fresh process; the peers and the floor "
-            "solve the same `P_sa`. pymdptoolbox gets dense arrays for the "
-            "S=1000 forest, scipy.sparse matrices elsewhere.",
+            "Value iteration stops at max|V_{k+1} - V_k| < 1e-8 (QuantEcon starts one "
+            "sweep ahead, from max_a R; pymdptoolbox runs rlnotes' number of sweeps, "
+            "as its span rule would stop far earlier), gamma 0.95. "
+            "Policy iteration runs until the policy is stable. The floor is sweeps x "
+            "one `(R + gamma * (P_csr @ V)).reshape(S, A).max(1)` (PI: evaluations x "
+            "one `spsolve` + one sweep). Only the solve is timed, each library's "
+            "model being built beforehand (pymdptoolbox's value iteration without its "
+            "constructor, whose input check and iteration bound are O(S * nnz) "
+            "Python loops on sparse input). pymdptoolbox gets dense arrays for "
+            "forests up to S=1000, scipy.sparse matrices elsewhere.",
             "",
             *lines,
             "",
-            *(f"- {r['case']}: {r['note']}." for r in notes),
+            *(f"- {r['case']}: {r['note']}." for r in rows if r.get("note")),
             "",
             *loop,
             "",
-            *start,
+            *imports,
             "",
             conditions,
             "",
         ]
     )
     (HERE / "results.md").write_text(text)
+    write_readme(text)
     print()
     print(text)
 

@@ -1,5 +1,7 @@
 """The gymnasium environments (rlnotes.envs) sample exactly the MDPs they wrap."""
 
+import subprocess
+import sys
 import warnings
 
 import gymnasium
@@ -51,6 +53,35 @@ def test_envs_of_every_grid_example_pass_the_env_checker(make, cls):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_env(cls(make()), skip_render_check=True)  # no spec to remake from
+
+
+FRESH = """
+import sys
+{first}
+assert {gym_first} or "gymnasium" not in sys.modules, "rlnotes imported gymnasium"
+for heavy in ("matplotlib", "scipy", "pandas", "rlnotes.envs", "rlnotes.dp"):
+    assert heavy not in sys.modules, heavy + " imported by import rlnotes"
+import gymnasium
+env = gymnasium.make("rlnotes/Maze-5x5-v0")
+assert env.spec.max_episode_steps == 200
+assert sorted(rlnotes.envs.ENV_IDS) == sorted(
+    k for k in gymnasium.registry if k.startswith("rlnotes/")
+)
+print("ok")
+"""
+
+
+@pytest.mark.parametrize("gym_first", [False, True])
+def test_import_rlnotes_registers_without_importing_gymnasium(gym_first):
+    # A fresh interpreter: `import rlnotes` loads the models only, and the ids are
+    # registered as soon as gymnasium is imported, before or after rlnotes.
+    first = "import gymnasium\nimport rlnotes" if gym_first else "import rlnotes"
+    code = FRESH.format(first=first, gym_first=gym_first)
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=False
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "ok"
 
 
 def test_registration_is_idempotent():

@@ -3,30 +3,17 @@
 The core is the tabular model (``MarkovChain``, ``MRP``, ``MDP``); dynamic
 programming (:mod:`rlnotes.dp`) and the classic examples (:mod:`rlnotes.examples`)
 are built on it. Importing the package registers its gymnasium environments
-(:mod:`rlnotes.envs`), e.g. ``gymnasium.make("rlnotes/Maze-5x5-v0")``.
+(:mod:`rlnotes.envs`), e.g. ``gymnasium.make("rlnotes/Maze-5x5-v0")``: at once if
+gymnasium is already imported, otherwise as soon as it is.
 
-:mod:`rlnotes.plotting` (and with it matplotlib) is imported on first use of
-``rlnotes.plotting``, so that ``import rlnotes`` stays fast.
+``import rlnotes`` loads the models only; every submodule (``rl.dp``,
+``rl.plotting`` and with it matplotlib, ``rl.envs`` and with it gymnasium, ...)
+is imported on first use, so that the import stays fast.
 """
 
 import importlib
 
-from . import (
-    agents,
-    bandits,
-    batch,
-    dp,
-    envs,
-    examples,
-    grid,
-    helpers,
-    loop,
-    mc,
-    nstep,
-    schedules,
-    td,
-    wrappers,
-)
+from . import _registration
 from .loop import run_episodes
 from .models import MDP, MRP, MarkovChain, q_from_v
 from .policies import (
@@ -68,11 +55,31 @@ __all__ = [
 
 __version__ = "0.1.0"
 
-_LAZY = ("plotting",)
+#: Submodules imported on first access (``rl.dp``, ``from rlnotes import envs``),
+#: so that ``import rlnotes`` loads only the models and what they need.
+_LAZY = (
+    "agents",
+    "bandits",
+    "batch",
+    "chains",
+    "dp",
+    "envs",
+    "examples",
+    "grid",
+    "helpers",
+    "mc",
+    "nstep",
+    "plotting",
+    "schedules",
+    "td",
+    "wrappers",
+)
+
+_registration.register_when_imported()
 
 
 def __getattr__(name: str):
-    """Import the lazy submodules (``plotting``) on first access."""
+    """Import a lazy submodule (see ``_LAZY``) on first access."""
     if name in _LAZY:
         return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -5,8 +5,9 @@ The dynamics of every environment here *are* an :class:`~rlnotes.models.MDP`:
 ``r(s, a, s')``, so dynamic programming solves exactly the model an agent learns
 from. :class:`MDPEnv` wraps any MDP; :class:`GridWorldEnv` adds pictures and
 ``(row, col)`` observations for grids built by :mod:`rlnotes.grid`. Importing
-:mod:`rlnotes` registers the environments below with gymnasium (or let gymnasium
-import it: ``gymnasium.make("rlnotes:rlnotes/Maze-5x5-v0")``).
+:mod:`rlnotes` registers the environments below with gymnasium, as soon as
+gymnasium is imported (or let gymnasium import it:
+``gymnasium.make("rlnotes:rlnotes/Maze-5x5-v0")``).
 
 Common behaviour
 ----------------
@@ -109,6 +110,7 @@ import numpy as np
 from gymnasium import spaces
 
 from . import examples
+from ._registration import ENV_IDS, register_envs
 from .grid import GridLayout, GridMDP, _reward_data, check_reward
 from .models import MDP
 
@@ -462,23 +464,6 @@ class RandomWalkEnv(MDPEnv):
         super().__init__(examples.random_walk(), start="C", render_mode=render_mode)
 
 
-#: id -> (entry point, max_episode_steps): every id has a step limit.
-ENV_IDS = {
-    "rlnotes/Maze-5x5-v0": ("rlnotes.envs:MazeEnv", 200),  # the lecture's MAX_STEPS
-    "rlnotes/Assignment-v0": ("rlnotes.envs:AssignmentEnv", 200),
-    "rlnotes/WindyGridworld-v0": ("rlnotes.envs:WindyGridworldEnv", 10_000),
-    "rlnotes/RandomWalk-v0": ("rlnotes.envs:RandomWalkEnv", 1_000),
-    "rlnotes/GridWorld4x3-v0": ("rlnotes.envs:GridWorld4x3Env", 1_000),
-}
-
-
-def register_envs() -> None:
-    """Register the ids of ``ENV_IDS`` with gymnasium (once; safe to call again)."""
-    for env_id, (entry_point, max_steps) in ENV_IDS.items():
-        if env_id not in gymnasium.registry:
-            gymnasium.register(
-                id=env_id, entry_point=entry_point, max_episode_steps=max_steps
-            )
-
-
+# The registered ids and their registration live in ._registration, so that
+# ``import rlnotes`` registers them without importing gymnasium (or this module).
 register_envs()
