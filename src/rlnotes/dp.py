@@ -98,10 +98,12 @@ def _proper_greedy(mdp: MDP, Q: np.ndarray) -> np.ndarray:
     """A greedy policy for ``Q`` that reaches a terminal state when it can.
 
     With gamma < 1 any greedy policy of ``Q*`` is optimal. With gamma = 1, ties can
-    hide a loop: on S&B's random walk every inner state has ``V* = 1``, and
-    lowest-index ties send A right and B left forever. So among the tied best
-    actions we pick, state by state outwards from the terminal states, one that
-    moves closer to them with positive probability (ties: lowest index).
+    hide a loop: on chapter 5's left/right MDP (``rlnotes.examples.random_walk()``,
+    the random walk's chain with the direction chosen) every inner state has
+    ``V* = 1``, and lowest-index ties send A right and B left forever. So among
+    the tied best actions we pick, state by state outwards from the terminal
+    states, one that moves closer to them with positive probability (ties: lowest
+    index).
     """
     pi = np.array(greedy_from_q(mdp, Q))
     if mdp.gamma < 1.0:
