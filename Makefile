@@ -79,31 +79,79 @@ lock:
 
 ## Build ---------------------------------------------------------------------
 
+# Make-level reuse: each build step leaves a stamp in $(STAMPS) when it
+# succeeds, and runs again only when something it reads is newer than its
+# stamp. So `make test` right after `make book` rebuilds nothing, and touching a
+# notebook (or _config.yml, _toc.yml, src/, a build script, package-lock.json,
+# ...) rebuilds the book, the decks and the PDFs that depend on it.
+STAMPS := $(BUILD)/stamps
+HTML_STAMP := $(STAMPS)/html
+SLIDES_STAMP := $(STAMPS)/slides
+BOOK_PDF_STAMP := $(STAMPS)/book-pdf
+SLIDES_PDF_STAMP := $(STAMPS)/slides-pdf
+SLIDES_DIR := $(BUILD)/html/slides
+BOOK_PDF := $(BUILD)/html/rlnotes-book.pdf
+
+# What the book build reads: pages and notebooks, configuration, the package
+# (literalinclude, the notebooks zip: README, pyproject, lock, src), the Sphinx
+# extension and every script it imports, the book's assets and templates.
+BOOK_SCRIPTS := scripts/sphinx_offline.py scripts/notebooks_zip.py \
+	scripts/slides.py scripts/myst_slides.py scripts/numbering.py \
+	scripts/web_assets.py scripts/browser.py \
+	$(wildcard scripts/book_assets/* scripts/book_templates/*)
+BOOK_SOURCES := $(wildcard book/*.ipynb book/*.md) _config.yml _toc.yml \
+	references.bib README.md pyproject.toml requirements.lock \
+	$(shell find src/rlnotes -name '*.py' 2>/dev/null) $(BOOK_SCRIPTS)
+# What the decks build reads (the decks leave package source out).
+SLIDES_SOURCES := $(NOTEBOOKS) _config.yml _toc.yml references.bib \
+	scripts/slides.py scripts/myst_slides.py scripts/numbering.py \
+	scripts/web_assets.py scripts/browser.py \
+	$(shell find templates -type f 2>/dev/null)
+
 book: html book-pdf slides slides-pdf
 
-html: $(STAMP) $(NODE_STAMP)
-	$(BIN)/jupyter-book build . $(JB_FLAGS)
+# The one book build, and the strict one: every page rebuilt (--all), every
+# warning an error (0 warnings), nitpicky cross-references. `book-strict` is the
+# same target (kept for its name); JB_FLAGS adds options.
+html book-strict: $(HTML_STAMP)
 	@echo "book: $(BUILD)/html/index.html"
 
-slides: $(STAMP) $(NODE_STAMP)
+$(HTML_STAMP): $(STAMP) $(NODE_STAMP) $(BOOK_SOURCES)
+	$(BIN)/jupyter-book build . $(STRICT_FLAGS) $(JB_FLAGS)
+	@mkdir -p $(@D) && touch $@
+
+slides: $(SLIDES_STAMP)
+	@echo "slides: $(SLIDES_DIR)/"
+
+$(SLIDES_STAMP): $(STAMP) $(NODE_STAMP) $(SLIDES_SOURCES)
 	$(SLIDES_CMD)
-	@echo "slides: $(BUILD)/html/slides/"
+	@mkdir -p $(@D) && touch $@
 
 # The whole book as one PDF (_build/html/rlnotes-book.pdf, linked from the
 # index page): headless Chromium prints the built pages in _toc.yml order with
 # the book's print style, no TeX. Skips with a message without
-# /usr/bin/chromium (fails if RLNOTES_REQUIRE_BROWSER=1). The notebooks zip
+# /usr/bin/chromium (fails if RLNOTES_REQUIRE_BROWSER=1); a skipped print
+# leaves no stamp, so the next make tries again. The notebooks zip
 # (_build/html/rlnotes-notebooks.zip) is written by every book build.
-book-pdf: html
+book-pdf: $(BOOK_PDF_STAMP)
+
+$(BOOK_PDF_STAMP): $(HTML_STAMP) scripts/book_pdf.py scripts/browser.py
 	$(BIN)/python scripts/book_pdf.py
+	@if [ $(BOOK_PDF) -nt $(HTML_STAMP) ]; then touch $@; fi
 
 # PDF handouts: headless Chromium prints each deck's ?print-pdf view. Without
 # /usr/bin/chromium this says so and skips (fails if RLNOTES_REQUIRE_BROWSER=1).
-slides-pdf: slides
+slides-pdf: $(SLIDES_PDF_STAMP)
+
+$(SLIDES_PDF_STAMP): $(SLIDES_STAMP) scripts/slides.py scripts/browser.py
 	$(BIN)/python scripts/slides.py pdf
+	@if [ -n "$$(find $(SLIDES_DIR) -maxdepth 1 -name '*.pdf' \
+		-newer $(SLIDES_STAMP) -print -quit)" ]; then touch $@; fi
 
 ## Tests ---------------------------------------------------------------------
 
+# book-strict is the html build: after `make book` (and no change since) the
+# book, decks and PDFs are reused as they are.
 test: lint unit nbval book-strict book-pdf slides slides-pdf browser
 
 lint: $(STAMP)
@@ -122,9 +170,6 @@ unit: $(STAMP)
 nbval: $(STAMP)
 	$(BIN)/pytest --nbval --nbval-current-env -p no:cacheprovider $(XDIST) \
 		--timeout=600 book/
-
-book-strict: $(STAMP) $(NODE_STAMP)
-	$(BIN)/jupyter-book build . $(STRICT_FLAGS)
 
 # Every page and deck in headless Chromium with the network cut off (needs
 # the built book). Skipped with a message when /usr/bin/chromium is missing,
