@@ -275,7 +275,11 @@ def test_screenshots(deck_visit):  # noqa: F811
             f"(() => {{ const i = Reveal.getIndices(Reveal.getSlides()[{n}]);"
             " Reveal.slide(i.h, i.v, 99); })()"
         )
-        page.wait_for_timeout(50)
+        # drawn: the slide is the current one and two frames have been painted
+        page.wait_for_function(f"Reveal.getCurrentSlide() === Reveal.getSlides()[{n}]")
+        page.evaluate(
+            "new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))"
+        )
         path = SCREENSHOTS / f"deck-{deck.notebook.name[:2]}-{what}.png"
         page.screenshot(path=str(path))
         assert path.stat().st_size > 10_000
