@@ -125,46 +125,44 @@ def joined_page(html_dir: Path, docnames: list[str]) -> tuple[Path, str]:
     return html_dir / folder / PRINT_PAGE, joined
 
 
+#: Ready to print: every page loaded and MathJax done typesetting.
+MATH_READY = (
+    "window.MathJax && MathJax.startup && MathJax.startup.promise"
+    " && MathJax.startup.promise.then(() => true)"
+)
+
+
+def print_job(page: Path, out: Path) -> browser.PrintJob:
+    """How the joined page ``page`` is printed to ``out``: A4, outline, page numbers."""
+    return browser.PrintJob(
+        url=Path(page).resolve().as_uri(),
+        target=Path(out),
+        viewport={"width": 1100, "height": 1400},
+        # the whole book in one page: typesetting it takes a while
+        ready=MATH_READY,
+        media="print",
+        pdf={
+            "format": "A4",
+            "print_background": True,
+            "margin": MARGIN,
+            "display_header_footer": True,
+            "header_template": "<span></span>",
+            "footer_template": FOOTER,
+            "outline": True,
+            "tagged": True,
+        },
+        timeout_ms=TIMEOUT,
+    )
+
+
 def print_book(html_dir: Path = HTML_DIR, out: Path | None = None) -> Path:
     """Print the book's pages, in _toc.yml order, to ``out`` (a PDF)."""
-    from playwright.sync_api import sync_playwright
-
     html_dir = Path(html_dir)
     out = Path(out) if out else html_dir / PDF_NAME
     target, text = joined_page(html_dir, toc_docnames(ROOT / "_toc.yml"))
     target.write_text(text, encoding="utf-8")
     try:
-        with sync_playwright() as p:
-            chromium = browser.launch(p)
-            try:
-                context = chromium.new_context(viewport={"width": 1100, "height": 1400})
-                log = browser.block_network(context)
-                page = context.new_page()
-                # the whole book in one page: typesetting it takes a while
-                page.goto(target.resolve().as_uri(), wait_until="load", timeout=TIMEOUT)
-                page.wait_for_function(
-                    "window.MathJax && MathJax.startup && MathJax.startup.promise"
-                    " && MathJax.startup.promise.then(() => true)",
-                    timeout=TIMEOUT,
-                )
-                page.evaluate("document.fonts.ready.then(() => true)")
-                page.emulate_media(media="print")
-                page.pdf(
-                    path=str(out),
-                    format="A4",
-                    print_background=True,
-                    margin=MARGIN,
-                    display_header_footer=True,
-                    header_template="<span></span>",
-                    footer_template=FOOTER,
-                    outline=True,
-                    tagged=True,
-                )
-                context.close()
-            finally:
-                chromium.close()
-        if log.blocked:
-            raise RuntimeError(f"printing the book tried to load {log.blocked}")
+        browser.print_pages([print_job(target, out)])
     finally:
         target.unlink(missing_ok=True)
     return out

@@ -267,55 +267,43 @@ PRINTS = (
 )
 
 
-def _print(chromium, source: Path, query: str, target: Path) -> None:
-    """Print one deck's print view to ``target``, network cut off."""
-    context = chromium.new_context(
-        viewport={"width": SLIDE_WIDTH, "height": SLIDE_HEIGHT}
-    )
-    try:
-        log = browser.block_network(context)
-        page = context.new_page()
-        # Reveal is "ready" before its print layout is done; printing then
-        # gives portrait Letter pages with reflowed slides. Its own
-        # "pdf-ready" event marks the end of the layout.
-        page.add_init_script(
-            "window.addEventListener('pdf-ready',"
-            " () => { window.rlnotesPdfReady = true; }, true);"
-        )
-        page.goto(source.resolve().as_uri() + query)
-        page.wait_for_function("window.rlnotesPdfReady === true")
-        page.evaluate("document.fonts.ready.then(() => true)")
-        page.pdf(path=str(target), prefer_css_page_size=True, print_background=True)
-        if log.blocked:
-            raise RuntimeError(f"{source.name} tried to load {log.blocked}")
-    finally:
-        context.close()
+#: Reveal is "ready" before its print layout is done; printing then gives
+#: portrait Letter pages with reflowed slides. Its own "pdf-ready" event marks
+#: the end of the layout.
+PDF_READY_SCRIPT = (
+    "window.addEventListener('pdf-ready',"
+    " () => { window.rlnotesPdfReady = true; }, true);"
+)
 
 
-def print_pdfs(html_dir: Path = HTML_DIR) -> list[Path]:
-    """Print every built deck to PDF with headless Chromium."""
-    from playwright.sync_api import sync_playwright
-
+def print_jobs(html_dir: Path = HTML_DIR) -> list[browser.PrintJob]:
+    """The handouts of every built deck: its print view and its notes view."""
     out_dir = Path(html_dir) / SLIDES_SUBDIR
     sources = sorted(out_dir.glob("*.slides.html"))
     if not sources:
         raise FileNotFoundError(f"no decks in {out_dir}: run `make slides` first")
-    written = []
-    with sync_playwright() as p:
-        chromium = browser.launch(p)
-        try:
-            for source in sources:
-                for query, suffix in PRINTS:
-                    target = source.with_name(
-                        source.name.replace(".slides.html", suffix)
-                    )
-                    _print(chromium, source, query, target)
-                    size = target.stat().st_size
-                    print(f"slides-pdf: {target.name} ({size / 1024:.0f} KiB)")
-                    written.append(target)
-        finally:
-            chromium.close()
-    return written
+    return [
+        browser.PrintJob(
+            url=source.resolve().as_uri() + query,
+            target=source.with_name(source.name.replace(".slides.html", suffix)),
+            viewport={"width": SLIDE_WIDTH, "height": SLIDE_HEIGHT},
+            ready="window.rlnotesPdfReady === true",
+            init_script=PDF_READY_SCRIPT,
+            pdf={"prefer_css_page_size": True, "print_background": True},
+        )
+        for source in sources
+        for query, suffix in PRINTS
+    ]
+
+
+def print_pdfs(html_dir: Path = HTML_DIR) -> list[Path]:
+    """Print every built deck to PDF with one headless Chromium."""
+
+    def done(job: browser.PrintJob) -> None:
+        size = job.target.stat().st_size
+        print(f"slides-pdf: {job.target.name} ({size / 1024:.0f} KiB)", flush=True)
+
+    return browser.print_pages(print_jobs(html_dir), done=done)
 
 
 def main(argv: list[str] | None = None) -> int:
