@@ -15,7 +15,10 @@ a lecture. :class:`DeckPreprocessor` rewrites a copy of each chapter:
   per chapter, labelled equations ``\\tag{N.k}``, and ``{eq}``, ``{numref}``,
   ``{prf:ref}``, ``{ref}`` resolved with the labels of every chapter
   (:mod:`numbering`, the one place for the numbering rules);
-- figures (contract 2) get "Figure N.k: caption" and their alt text;
+- figures (contract 2) get "Figure N.k: caption" and their alt text; a
+  figure in a folded solution is shown on its exercise's slide as a fragment;
+- headings carry the book's section numbers ("5.2. Policy evaluation",
+  :func:`numbering.section_numbers`);
 - a slide that starts without a heading gets "<last heading> (continued)"
   (contract 5).
 """
@@ -304,6 +307,18 @@ def resolve_roles(text: str, refs: References) -> str:
     return ROLE.sub(role, text)
 
 
+def number_headings(source: str, numbers: list[str]) -> str:
+    """Put the book's section numbers before the headings: "## 5.2. Policy ..."."""
+    matches = numbering.heading_matches(source)
+    if len(matches) != len(numbers):
+        raise ValueError(f"{len(matches)} headings but {len(numbers)} numbers")
+    for match, n in reversed(list(zip(matches, numbers, strict=True))):
+        if n:
+            at = match.start("text")
+            source = f"{source[:at]}{n}. {source[at:]}"
+    return source
+
+
 def _slide_type(cell) -> str:
     return cell.metadata.get("slideshow", {}).get("slide_type", "-")
 
@@ -332,6 +347,57 @@ def drop_source_listings(cells: list) -> list:
             pending = None
         out.append(cell)
     return out
+
+
+SOLUTION_START = re.compile(
+    r"^\s*(?:`{3,}|:{3,})\{solution-start\}\s*(?P<label>[\w:.-]*)", re.M
+)
+SOLUTION_END = re.compile(r"^\s*(?:`{3,}|:{3,})\{solution-end\}", re.M)
+
+
+def _is_figure(cell) -> bool:
+    return cell.cell_type == "code" and isinstance(
+        (cell.metadata.get("mystnb") or {}).get("figure"), dict
+    )
+
+
+def solution_figures(cells: list) -> dict[int, str]:
+    """Figure cells inside a folded solution: ``{index: exercise label}``.
+
+    A solution sits in skipped cells (the book folds it, the deck leaves it
+    out), but its figure is what the lecturer shows once the room has
+    guessed: the deck shows it (see :func:`show_solution_figures`).
+    """
+    found, label = {}, None
+    for i, cell in enumerate(cells):
+        if cell.cell_type == "markdown":
+            start = SOLUTION_START.search(cell.source)
+            if start:
+                label = start.group("label")
+            if SOLUTION_END.search(cell.source):
+                label = None
+        elif label is not None and _is_figure(cell) and _slide_type(cell) == "skip":
+            found[i] = label
+    return found
+
+
+def show_solution_figures(cells: list, refs: References) -> int:
+    """Put each figure of a folded solution on its exercise's slide, as a fragment.
+
+    The exercise is shown first; → reveals the figure (output only, no code),
+    titled "Solution to Exercise N.k" as in the book. A figure skipped
+    outside a solution stays off the deck. Returns how many were shown.
+    """
+    shown = solution_figures(cells)
+    for i, label in shown.items():
+        cell = cells[i]
+        _set_slide_type(cell, "fragment")
+        cell.metadata["transient"] = {"remove_source": True}
+        target = refs.targets.get(label)
+        cell.metadata["rlnotes_solution"] = (
+            f"Solution to {target.name}" if target else "Solution"
+        )
+    return len(shown)
 
 
 def flatten(cells: list) -> None:
@@ -481,14 +547,25 @@ class DeckPreprocessor(Preprocessor):
     def preprocess(self, nb, resources):
         info = resources["rlnotes"]
         chapter = _Chapter(nb.cells, info["chapter"])
+        sections = {
+            id(cell): found
+            for cell, found in zip(
+                nb.cells,
+                numbering.section_numbers(nb.cells, info["chapter"]),
+                strict=True,
+            )
+        }
         cells = drop_source_listings(list(nb.cells))
         flatten(cells)
+        info["solution_figures"] = show_solution_figures(cells, self.refs)
         for cell in cells:
             chapter.start(cell)
             if cell.cell_type == "markdown":
                 source = cell.source
                 if _slide_type(cell) == "notes":
                     source = unwrap_notes(source)
+                else:
+                    source = number_headings(source, sections[id(cell)])
                 cell.source = to_markdown(source, self.refs, chapter)
             elif cell.cell_type == "code":
                 figure_metadata(cell, self.refs, chapter)

@@ -187,3 +187,52 @@ def label_map(targets: list[Target]) -> dict[str, Target]:
             raise ValueError(f"label {target.label!r} is defined twice")
         out[target.label] = target
     return out
+
+
+#: Section depth numbered in the book (``_toc.yml``: ``options: numbered: 2``):
+#: the chapter (``#``, "5.") and its sections (``##``, "5.2."); deeper
+#: headings carry no number.
+SECTION_DEPTH = 2
+HEADING_LINE = re.compile(
+    r"^(?P<hashes>#{1,6})[ \t]+(?P<text>\S.*?)[ \t]*#*[ \t]*$", re.M
+)
+
+
+def heading_matches(source: str) -> list[re.Match]:
+    """The Markdown headings of ``source`` outside code fences, in order."""
+    return [
+        m
+        for m in HEADING_LINE.finditer(source)
+        if source[: m.start()].count("```") % 2 == 0
+    ]
+
+
+def section_numbers(cells, chapter: int, depth: int = SECTION_DEPTH) -> list[list[str]]:
+    """Per cell, the number the book prints before each of its headings.
+
+    Counted over the whole chapter in document order, as Sphinx numbers the
+    toctree: the ``#`` title is "5", the k-th ``##`` section "5.k" (printed
+    "5.k. Title"); a heading deeper than ``depth`` gets "".
+    """
+    if depth < 1:
+        raise ValueError(f"depth must be at least 1, not {depth}")
+    counters = [0] * 6
+    out = []
+    for cell in cells:
+        found = []
+        source = cell.get("source", "") if cell.get("cell_type") == "markdown" else ""
+        if isinstance(source, list):
+            source = "".join(source)
+        for match in heading_matches(source):
+            level = len(match.group("hashes"))
+            if level == 1:
+                found.append(str(chapter))
+                continue
+            counters[level - 1] += 1
+            counters[level:] = [0] * (6 - level)
+            if level <= depth:
+                found.append(".".join([str(chapter), *map(str, counters[1:level])]))
+            else:
+                found.append("")
+        out.append(found)
+    return out

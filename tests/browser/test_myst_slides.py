@@ -126,7 +126,9 @@ def test_deck_rewrite():
     assert "Definition 5.1 (MDP)" in text and "Exercise 5.1" in text
     assert "after the listing, Definition 5.1 and (5.1)" in text
     # continuation heading on the slides that start without one
-    assert cells[3].source.startswith("## Dynamic programming (continued)\n")
+    # (headings carry the book's section numbers, the title "5.")
+    assert cells[1].source.startswith("# 5. Dynamic programming\n")
+    assert cells[3].source.startswith("## 5. Dynamic programming (continued)\n")
     assert resources["rlnotes"]["continued"] == 3
     figure = next(c for c in cells if c.cell_type == "code")
     assert figure.metadata["rlnotes_caption"] == "Figure 5.1: The chain, see (5.1)."
@@ -172,3 +174,39 @@ def test_every_book_chapter_rewrites():
         for tag in __import__("re").findall(r"\\tag\{([\d.]+)\}", text):
             assert tag.startswith(f"{d.chapter}."), (d.name, tag)
         assert "{cite" not in text and "{eq}" not in text, d.name
+
+
+def test_headings_carry_the_book_section_numbers():
+    cells = [
+        md("# Title\n\n## One\n\n```\n## not a heading\n```", "slide"),
+        md("### Deeper\n\n## Two", "skip"),
+        md("## Three", "slide"),
+    ]
+    assert numbering.section_numbers(cells, 5) == [["5", "5.1"], ["", "5.2"], ["5.3"]]
+    assert numbering.section_numbers(cells, 5, depth=3)[1] == ["5.1.1", "5.2"]
+    out, _ = deck(cells)
+    assert out[1].source.startswith("# 5. Title\n\n## 5.1. One\n")
+    assert "## not a heading" in out[1].source
+    assert out[-1].source == "## 5.3. Three"  # the skipped cell is counted
+    with pytest.raises(ValueError, match="2 headings but 1 numbers"):
+        ms.number_headings("# a\n## b", ["5"])
+
+
+def test_a_solution_figure_is_shown_on_its_exercise_slide():
+    skipped = dict(FIGURE, mystnb=dict(FIGURE["mystnb"]))
+    cells = [
+        md("# T\n\n$$\na\n$$ (eq-a)", "slide"),
+        md(":::{exercise}\n:label: ex-1\nDo it.\n:::", "slide"),
+        md(":::{solution-start} ex-1\n:class: dropdown\n:::", "skip"),
+        code("plot()", "skip", **skipped),
+        md(":::{solution-end}\n:::", "skip"),
+        code("plot()", "skip"),  # not a figure: stays off the deck
+    ]
+    assert ms.solution_figures(cells) == {3: "ex-1"}
+    out, resources = deck(cells)
+    figure = next(c for c in out if c.metadata.get("rlnotes_solution"))
+    assert figure.metadata["rlnotes_solution"] == "Solution to Exercise 5.1"
+    assert figure.metadata["slideshow"]["slide_type"] == "fragment"
+    assert figure.metadata["transient"] == {"remove_source": True}
+    assert out[-1].metadata["slideshow"]["slide_type"] == "skip"
+    assert resources["rlnotes"]["solution_figures"] == 1
