@@ -7,8 +7,9 @@
 // block, output, table row, or a line of a long code listing); the rest goes
 // on a new slide headed "<heading> (continued)" (contract 5). Figures are
 // scaled to the space left under the heading (never below MIN_FIGURE px
-// unless they have a slide of their own). Speaker notes stay with the first
-// part. Layout is measured unscaled, with every slide shown in turn.
+// unless they have a slide of their own). Each part carries the slide's
+// speaker notes (the later ones marked as continued). Layout is measured
+// unscaled, with every slide shown in turn.
 function rlnotesFit(width, height) {
   var BOTTOM = 60;            // controls, slide number and deck links
   var LIMIT = height - BOTTOM;
@@ -53,7 +54,12 @@ function rlnotesFit(width, height) {
       });
     });
     cells.forEach(function (cell) {
-      if (cell.matches("figure")) { out.push(cell); return; }
+      if (cell.matches("figure")) {
+        // a figure cell splits like a code cell: its code, then its outputs
+        // (the caption goes with the last of them)
+        cell = cell.querySelector(".jp-Cell");
+        if (!cell) { return; }
+      }
       var md = cell.querySelector(".jp-RenderedMarkdown");
       if (cell.classList.contains("jp-MarkdownCell") && md) {
         Array.prototype.forEach.call(md.children, function (el) {
@@ -89,6 +95,12 @@ function rlnotesFit(width, height) {
     while (cur !== sec) {
       var parent = cur.parentNode;
       var target = parent === sec ? rest : parent.cloneNode(false);
+      if (target !== rest && parent.id) {
+        // one element per id: a figure's id goes with its image and caption
+        // (moved on), anything else keeps it where it starts
+        if (parent.tagName === "FIGURE") { parent.removeAttribute("id"); }
+        else { target.removeAttribute("id"); }
+      }
       var after = [];
       for (var s = cur.nextSibling; s; s = s.nextSibling) { after.push(s); }
       target.appendChild(moved);
@@ -102,7 +114,21 @@ function rlnotesFit(width, height) {
       moved = target;
       cur = parent;
     }
-    notes.forEach(function (n) { sec.appendChild(n); });
+    notes.forEach(function (n) {
+      sec.appendChild(n);
+      // the continuation carries the same notes, marked as continued, so the
+      // speaker view and the notes handout have them on every part
+      var copy = n.cloneNode(true);
+      copy.removeAttribute("id");
+      if (!copy.classList.contains("rlnotes-notes-continued")) {
+        copy.classList.add("rlnotes-notes-continued");
+        var mark = document.createElement("p");
+        mark.className = "rlnotes-notes-mark";
+        mark.textContent = "(continued from the previous slide)";
+        copy.insertBefore(mark, copy.firstChild);
+      }
+      rest.appendChild(copy);
+    });
     sec.after(rest);
     var heading = headingOf(sec);
     if (heading) {
@@ -162,7 +188,19 @@ function rlnotesFit(width, height) {
     }
     unfit.push("code block has fewer than " + lines + " lines"); return null;
   }
-  // Scale each figure into the room left under what precedes it.
+  // What must stay on the slide under a figure's image: the rest of its
+  // figure (later outputs of the cell and the caption), or of its output.
+  function ownBelow(img, sec) {
+    var end = img.closest("figure") || img.closest(".jp-OutputArea-child") || img;
+    return Math.max(0, bottom(end, sec) - bottom(img, sec));
+  }
+  // The height an image gets when only its own figure stays under it.
+  function figureRoom(img, sec) {
+    return LIMIT - top(img, sec) - ownBelow(img, sec) - 8;
+  }
+  // Scale each figure into the room left under what precedes it: with all
+  // that follows it on the slide if that leaves MIN_FIGURE px, else with its
+  // own caption only (what follows then moves to a continuation slide).
   function sizeFigures(sec) {
     var images = sec.querySelectorAll(FIGURE);
     images.forEach(function (img) {
@@ -170,9 +208,9 @@ function rlnotesFit(width, height) {
       img.style.maxHeight = "";
     });
     images.forEach(function (img) {
-      var below = contentBottom(sec) - bottom(img, sec);
-      var room = LIMIT - top(img, sec) - Math.max(0, below) - 8;
-      if (room < MIN_FIGURE) { room = LIMIT - top(img, sec) - 8; }
+      var below = Math.max(0, contentBottom(sec) - bottom(img, sec));
+      var room = LIMIT - top(img, sec) - below - 8;
+      if (room < MIN_FIGURE) { room = figureRoom(img, sec); }
       room = Math.max(room, 120);
       img.style.height = Math.floor(room) + "px";
       img.style.maxHeight = Math.floor(room) + "px";
@@ -197,9 +235,11 @@ function rlnotesFit(width, height) {
     var firstContent = list.findIndex(function (b) { return !isHeading(b); });
     for (var k = 0; k < list.length; k++) {
       var block = list[k];
-      if (block.querySelector(FIGURE)) {
-        // a figure that would get less than MIN_FIGURE px starts a new slide
-        if (top(block, sec) <= LIMIT - MIN_FIGURE || k <= firstContent) { continue; }
+      var img = block.matches(FIGURE) ? block : block.querySelector(FIGURE);
+      if (img) {
+        // a figure that would get less than MIN_FIGURE px (with its caption
+        // under it) starts a new slide
+        if (figureRoom(img, sec) >= MIN_FIGURE || k <= firstContent) { continue; }
       } else if (bottom(block, sec) <= LIMIT) {
         continue;
       }
@@ -234,4 +274,30 @@ function rlnotesFit(width, height) {
   window.rlnotesSplits = splits;
   window.rlnotesUnfit = unfit;
   root.setAttribute("data-rlnotes-fit", "done");
+}
+
+// The notes handout (?print-pdf&showNotes=separate-page): reveal prints each
+// slide's notes after it, as a block as tall as its text and with a page
+// break after it, the last one too. Make every notes page exactly one PDF
+// page (as tall as a slide's page; long notes set smaller, down to 16 px) so
+// the handout has one page per slide plus one per slide with notes, and no
+// blank page at the end. Runs on reveal's "pdf-ready", before printing.
+function rlnotesFitNotesPages() {
+  var slides = document.querySelector(".reveal .slides");
+  var page = slides && slides.querySelector(":scope > .pdf-page");
+  if (!page) { return; }
+  var height = page.getBoundingClientRect().height;
+  var notes = slides.querySelectorAll(":scope > .speaker-notes-pdf[data-layout='separate-page']");
+  notes.forEach(function (el) {
+    el.style.boxSizing = "border-box";
+    el.style.height = height + "px";
+    el.style.overflow = "hidden";
+    var size = parseFloat(getComputedStyle(el).fontSize);
+    while (el.scrollHeight > el.clientHeight + 1 && size > 16) {
+      size -= 1;
+      el.style.fontSize = size + "px";
+    }
+  });
+  var last = slides.lastElementChild;
+  if (last) { last.style.pageBreakAfter = "avoid"; last.style.breakAfter = "avoid"; }
 }
