@@ -26,6 +26,9 @@ from deck_fixtures import (  # noqa: F401 (deck_visit, file_visit are fixtures)
 )
 
 CHAPTER_5 = [next((d for d in DECKS if d.chapter == 5), DECKS[0])]
+CHAPTER_4 = [next((d for d in DECKS if d.chapter == 4), DECKS[0])]
+#: A diagram of rlnotes.plotting on a deck 04 slide: the agent-environment loop.
+DIAGRAM = "fig-04-agent-environment"
 
 
 def notebook(deck):
@@ -116,10 +119,6 @@ def test_every_slide_has_a_visible_heading(deck_visit):  # noqa: F811
     assert not missing, f"{deck.name}: slides without a visible h1-h3: {missing}"
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="known failure (issue 7): some continuation slides with a figure exceed 1280x720 after the runtime split; quarantined, not fixed",  # noqa: E501
-)
 def test_hall_sized_text_that_fits_without_scrollbars(deck_visit):  # noqa: F811
     deck = deck_visit.deck
     slides = deck_visit.survey["slides"]
@@ -131,18 +130,20 @@ def test_hall_sized_text_that_fits_without_scrollbars(deck_visit):  # noqa: F811
     assert not outside, f"{deck.name}: content outside the 1280x720 slide: {outside}"
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="known failure (issue 7): figures in skipped/solution cells are reported as 'not on a slide' in decks 02, 05, 06, 08; quarantined, not fixed",  # noqa: E501
-)
 def test_figures_centred_sized_and_described(deck_visit):  # noqa: F811
     deck = deck_visit.deck
     survey = deck_visit.survey
     figures = [f for s in survey["slides"] for f in s["figures"]]
     assert all(f["offCentre"] <= 8 for f in figures), "a figure is not centred"
     assert all(f["height"] >= 120 for f in figures), "a figure is squeezed"
-    # figures with mystnb metadata: numbered caption and the alt text it gives
-    cells = [c for c in notebook(deck).cells if (c.metadata.get("mystnb") or {})]
+    # figures with mystnb metadata: numbered caption and the alt text it gives;
+    # every one is on a slide but a skipped one outside a folded solution
+    # (a solution's figure is shown on its exercise's slide)
+    cells = myst_slides.drop_source_listings(list(notebook(deck).cells))
+    solutions = myst_slides.solution_figures(cells)
+    cells = [c for i, c in enumerate(cells) if (c.metadata.get("mystnb") or {})
+             and (i in solutions or c.metadata.get("slideshow", {})
+                  .get("slide_type") not in {"skip", "notes"})]  # fmt: skip
     for cell in cells:
         mystnb = cell.metadata["mystnb"]
         name = (mystnb.get("figure") or {}).get("name")
@@ -178,7 +179,19 @@ def test_speaker_notes_on_slides(deck_visit):  # noqa: F811
     n_notes = [
         c.metadata.get("slideshow", {}).get("slide_type") for c in notebook(deck).cells
     ].count("notes")
-    assert visit.survey["notes"] == n_notes
+    # each slide the fitting split off carries its slide's notes, marked
+    parts = visit.page.evaluate(
+        """Reveal.getSlides()
+          .filter((s) => s.querySelector(':scope > .rlnotes-continued'))
+          .map((s) => [
+            !!s.previousElementSibling.querySelector(':scope > aside.notes'),
+            !!s.querySelector(':scope > aside.notes')])"""
+    )
+    assert all(before == after for before, after in parts), parts
+    continued = visit.page.locator(
+        ".reveal .slides aside.notes.rlnotes-notes-continued"
+    ).count()
+    assert visit.survey["notes"] == n_notes + continued
     asides = visit.page.eval_on_selector_all(
         ".reveal .slides aside.notes", "els => els.map(e => e.textContent.trim())"
     )
@@ -234,10 +247,6 @@ def _pdf_pages_and_title(data: bytes) -> tuple[int, str]:
     return pages, title
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="known failure (issue 7): each notes handout has one page more than expected; quarantined, not fixed",  # noqa: E501
-)
 def test_pdf_handouts(deck_visit):  # noqa: F811
     deck = deck_visit.deck
     survey = deck_visit.survey
@@ -279,3 +288,24 @@ def test_screenshots(deck_visit):  # noqa: F811
         path = SCREENSHOTS / f"deck-{deck.notebook.name[:2]}-{what}.png"
         page.screenshot(path=str(path))
         assert path.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("deck_visit", CHAPTER_4, indirect=True, ids=["04"])
+def test_screenshot_of_a_diagram_slide(deck_visit):  # noqa: F811
+    """The agent-environment loop of rlnotes.plotting, as deck 04 shows it."""
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    page, slides = deck_visit.page, deck_visit.survey["slides"]
+    shown = [(s["n"], f) for s in slides for f in s["figures"] if f["id"] == DIAGRAM]
+    assert shown, f"{DIAGRAM} is on no slide of {deck_visit.deck.name}"
+    n, figure = shown[0]
+    assert figure["height"] >= 300, figure
+    assert figure["caption"].startswith(f"Figure {deck_visit.deck.chapter}.")
+    page.evaluate("Reveal.configure({transition: 'none'})")
+    page.evaluate(
+        f"(() => {{ const i = Reveal.getIndices(Reveal.getSlides()[{n - 1}]);"
+        " Reveal.slide(i.h, i.v, 99); })()"
+    )
+    page.wait_for_timeout(50)
+    path = SCREENSHOTS / "deck-diagram.png"
+    page.screenshot(path=str(path))
+    assert path.stat().st_size > 10_000

@@ -218,6 +218,8 @@ function rlnotesFit(width, height) {
   }
   // A display equation wider than the slide is set smaller, down to
   // MIN_MATH of the body size (22 px, the code minimum), never below.
+  // Inline math that runs past the slide's right edge (a long update rule
+  // in a list item) likewise.
   function narrowEquations(sec) {
     sec.querySelectorAll("mjx-container[display='true']").forEach(function (mjx) {
       var room = sec.clientWidth - 48;
@@ -226,6 +228,15 @@ function rlnotesFit(width, height) {
       var factor = Math.max(MIN_MATH, room / wide);
       mjx.style.fontSize = (Math.floor(factor * 1000) / 10) + "%";
       if (factor === MIN_MATH) { unfit.push("equation " + wide + " px wide"); }
+    });
+    var edge = sec.getBoundingClientRect().right - parseFloat(getComputedStyle(sec).paddingRight);
+    sec.querySelectorAll("mjx-container:not([display='true'])").forEach(function (mjx) {
+      if (mjx.parentElement.closest("mjx-container")) { return; }
+      var r = mjx.getBoundingClientRect();
+      if (r.right <= edge + 1 || r.width === 0) { return; }
+      var factor = Math.max(MIN_MATH, (edge - r.left - 2) / r.width);
+      mjx.style.fontSize = (Math.floor(factor * 1000) / 10) + "%";
+      if (factor === MIN_MATH) { unfit.push("inline math " + Math.round(r.width) + " px wide"); }
     });
   }
   function fit(sec) {
