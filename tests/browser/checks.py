@@ -185,14 +185,32 @@ def label_numbers(page: str | Path) -> dict[str, Numbered]:
 PAGE_FIT_JS = (Path(__file__).parent / "page_fit.js").read_text(encoding="utf-8")
 
 #: Every image or inline SVG in the article's cell outputs and figures: its
-#: figure id, caption, printed number, alt text, whether it loaded, its size.
+#: figure id, caption (as shown, and ``captionTex`` with its math as
+#: ``$TeX$``), printed number, alt text, whether it loaded, its size.
 FIGURES_JS = """() => {
   const article = document.querySelector("article.bd-article") || document.body;
   const found = [];
+  // A caption's text with each typeset formula written back as $TeX$ (as in
+  // the mystnb metadata), from MathJax's own list of what it typeset.
+  const tex = new Map();
+  const doc = window.MathJax && MathJax.startup && MathJax.startup.document;
+  for (const item of (doc && doc.math) || []) {
+    if (item.typesetRoot) tex.set(item.typesetRoot, item.math);
+  }
+  const withTex = (el) => {
+    const copy = el.cloneNode(true);
+    const originals = el.querySelectorAll("mjx-container");
+    copy.querySelectorAll("mjx-container").forEach((c, i) => {
+      const source = tex.get(originals[i]);
+      c.replaceWith(source === undefined ? c.textContent : `$${source.trim()}$`);
+    });
+    return copy.textContent.replace(/[#¶]/g, "").replace(/\\s+/g, " ").trim();
+  };
   const shown = article.querySelectorAll(
     "div.cell_output img, div.cell_output svg, figure img, figure svg");
   for (const el of shown) {
     if (el.tagName.toLowerCase() === "svg" && el.parentElement.closest("svg")) continue;
+    if (el.closest("button")) continue;  // an icon (copy button), not a figure
     const figure = el.closest("figure");
     const caption = figure ? figure.querySelector("figcaption") : null;
     const number = caption ? caption.querySelector(".caption-number") : null;
@@ -203,6 +221,7 @@ FIGURES_JS = """() => {
       figure: figure ? figure.id : "",
       caption: caption ?
         caption.textContent.replace(/[#¶]/g, "").replace(/\\s+/g, " ").trim() : "",
+      captionTex: caption ? withTex(caption) : "",
       number: number ? number.textContent.trim() : "",
       alt: img ? (el.getAttribute("alt") || "") :
         (el.getAttribute("aria-label") || (title ? title.textContent : "")),

@@ -415,10 +415,17 @@ def test_a_figure_svg_is_visible(report):
     assert broken == [], f"figures that did not load: {broken}"
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="known failure after merging the chapter pass (issue 7): rendered caption/alt differ from the mystnb metadata on every chapter; quarantined, not fixed",  # noqa: E501
-)
+#: Sphinx's smartquotes: what the book prints for the ASCII of the metadata.
+_TYPOGRAPHIC = str.maketrans({"\u2019": "'", "\u2018": "'", "\u201c": '"',
+                              "\u201d": '"', "\u2013": "--", "\u2014": "---",
+                              "\u2026": "..."})  # fmt: skip
+
+
+def _as_authored(text: str) -> str:
+    """Rendered caption text in the terms of the metadata: ASCII quotes, spaces."""
+    return " ".join(text.translate(_TYPOGRAPHIC).split())
+
+
 @pytest.mark.parametrize("page", CHAPTERS)
 def test_figures_are_numbered_captioned_and_described(report, page):
     figures = report(page).figures
@@ -434,8 +441,9 @@ def test_figures_are_numbered_captioned_and_described(report, page):
             continue
         if not re.fullmatch(r"Figure \d+\.\d+", shown["number"]):
             wrong.append(f"{name}: number {shown['number']!r}")
-        if caption and caption not in shown["caption"]:
-            wrong.append(f"{name}: caption {shown['caption']!r}")
+        # the caption is MyST: compare with its math as TeX, quotes as typed
+        if caption and caption not in _as_authored(shown["captionTex"]):
+            wrong.append(f"{name}: caption {shown['captionTex']!r}")
         if not alt or shown["alt"] != alt:
             wrong.append(f"{name}: alt {shown['alt']!r} (metadata {alt!r})")
     assert not wrong, f"{page}: figures with metadata render wrong:\n{_lines(wrong)}"

@@ -29,7 +29,12 @@ import lab  # noqa: E402
 import browser  # noqa: E402
 
 CHAPTER = "01_markov_processes.ipynb"
-START_TIMEOUT = 40  # s
+#: Seconds for the server to answer and (in ms) for the page to show the
+#: notebook: JupyterLab renders a notebook's cells a few at a time after its
+#: first markdown cell, and on a loaded machine (2 cores, parallel jobs) that
+#: takes well over the 30 s Playwright default.
+START_TIMEOUT = 120  # s
+RENDER_TIMEOUT_MS = 120_000
 
 
 def _free_port() -> int:
@@ -82,10 +87,6 @@ def lab_server(tmp_path):
         log.close()
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="known failure (issue 7): JupyterLab showed no code cells within the wait on the fresh-clone run; quarantined, not fixed",  # noqa: E501
-)
 def test_make_lab_opens_a_chapter_with_rise(chromium, lab_server):
     url, token = lab_server
     context = chromium.new_context(viewport={"width": 1366, "height": 768})
@@ -96,7 +97,17 @@ def test_make_lab_opens_a_chapter_with_rise(chromium, lab_server):
         page = context.new_page()
         page.goto(f"{url}/lab/tree/{CHAPTER}?token={token}&reset")
         page.wait_for_selector(".jp-Notebook .jp-MarkdownCell .jp-RenderedMarkdown h1",
-                               timeout=45_000)  # fmt: skip
+                               timeout=RENDER_TIMEOUT_MS)  # fmt: skip
+        # the cells after the title are rendered later, in batches: wait for
+        # a code cell with its source in the editor, not a fixed time
+        try:
+            page.wait_for_function(
+                "[...document.querySelectorAll('.jp-Notebook .jp-CodeCell"
+                " .jp-InputArea-editor')].some((e) => e.textContent.trim())",
+                timeout=RENDER_TIMEOUT_MS,
+            )
+        except Exception:  # Playwright's TimeoutError: the assert says what
+            pass
         code_cells = page.locator(".jp-Notebook .jp-CodeCell").count()
         assert code_cells > 0, "the notebook shows no code cells"
         title = page.locator(
@@ -107,7 +118,7 @@ def test_make_lab_opens_a_chapter_with_rise(chromium, lab_server):
             ".jp-NotebookPanel-toolbar [data-command^='RISE:'],"
             " .jp-NotebookPanel-toolbar [data-jp-item-name*='rise' i]"
         )
-        rise.first.wait_for(timeout=15_000)
+        rise.first.wait_for(timeout=RENDER_TIMEOUT_MS)
         SCREENSHOTS.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(SCREENSHOTS / "lab-01-markov-processes.png"))
         assert log.blocked == [], (
