@@ -28,6 +28,7 @@ __all__ = [
     "batch_td0",
     "certainty_equivalence",
     "figure_6_2",
+    "random_walk_batches",
     "sample_means",
 ]
 
@@ -281,3 +282,66 @@ def figure_6_2(
             for name, V in (("TD", _ce(total, 1.0, V0)), ("MC", _means(total, V0))):
                 error[name][i] += np.sqrt(np.mean((V - V_true)[inner] ** 2))
     return {name: e / runs for name, e in error.items()}
+
+
+def random_walk_batches(
+    runs: int = 100, episodes: int = 100, seed: int = 0
+) -> dict[str, np.ndarray]:
+    """S&B Figure 6.2's experiment, vectorised over runs: the batch limits exactly.
+
+    The same experiment as :func:`figure_6_2` (Example 6.2's walk, uniform random
+    policy, episodes added to each run's batch one at a time, ``V0 = 0.5``), with
+    the ``runs`` walks simulated side by side by numpy from one generator
+    ``default_rng(seed)`` and the batch statistics kept as count arrays: after each
+    episode the certainty-equivalence values (batch TD(0)'s limit) come from one
+    stacked 5 x 5 solve, the every-visit sample means (batch MC's limit) from a
+    division. Returns ``{"TD": rms, "MC": rms}`` (RMS error over A..E averaged over
+    runs, one per episode), ``"V_TD"``, ``"V_MC"`` (runs, 7) after the last
+    episode, and ``"walks"``: for each run, its episodes as state sequences (0 = L,
+    6 = R), so that the numbers can be checked against :func:`certainty_equivalence`
+    and :func:`sample_means`.
+    """
+    runs = _checks.positive_int("runs", runs, allow_zero=False)
+    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    rng = np.random.default_rng(seed)
+    true = np.arange(1, 6) / 6
+    counts = np.zeros((runs, 7, 7))  # N(s, s') over the batch
+    visits, wins = np.zeros((runs, 7)), np.zeros((runs, 7))  # returns of each state
+    error = {"TD": np.zeros(episodes), "MC": np.zeros(episodes)}
+    walks: list[list[list[int]]] = [[] for _ in range(runs)]
+    eye, rows = np.eye(5), np.arange(runs)
+    for i in range(episodes):
+        s = np.full(runs, 3)
+        path = [s.copy()]
+        while True:
+            live = (s > 0) & (s < 6)
+            if not live.any():
+                break
+            s1 = np.where(live, s + 2 * rng.integers(0, 2, runs) - 1, s)
+            np.add.at(counts, (rows[live], s[live], s1[live]), 1.0)
+            s = s1
+            path.append(s.copy())
+        path = np.array(path)  # (steps + 1, runs); ends repeat after absorption
+        won = (s == 6).astype(float)
+        for k in range(runs):
+            seq = path[:, k]
+            end = int(np.argmax((seq == 0) | (seq == 6)))
+            walks[k].append(seq[: end + 1].tolist())
+            visits[k] += np.bincount(seq[:end], minlength=7)
+            wins[k] += won[k] * np.bincount(seq[:end], minlength=7)
+        seen = visits[:, 1:6] > 0
+        V_mc = np.where(seen, wins[:, 1:6] / np.maximum(visits[:, 1:6], 1), 0.5)
+        left = counts[:, 1:6].sum(axis=2)  # every visit of an inner state leaves it
+        P = counts[:, 1:6, 1:6] / np.maximum(left, 1)[:, :, None]
+        R = counts[:, 1:6, 6] / np.maximum(left, 1)  # +1 for entering R
+        V_td = np.linalg.solve(eye - P, R[:, :, None])[:, :, 0]
+        V_td = np.where(seen, V_td, 0.5)
+        for name, V in (("TD", V_td), ("MC", V_mc)):
+            error[name][i] = np.sqrt(((V - true) ** 2).mean(axis=1)).mean()
+    pad = np.zeros((runs, 1))
+    return {
+        **error,
+        "V_TD": np.hstack([pad, V_td, pad]),
+        "V_MC": np.hstack([pad, V_mc, pad]),
+        "walks": walks,
+    }

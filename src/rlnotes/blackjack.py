@@ -1,0 +1,374 @@
+"""Blackjack as Sutton & Barto (2018) play it (Example 5.1), exactly and by sampling.
+
+The game is gymnasium's ``Blackjack-v1`` with ``sab=True``: an infinite deck (cards
+1..10 with probabilities 1/13, and 4/13 for ten), the dealer hits below 17 and sticks
+on a soft 17, a natural (ace and ten on the deal) wins unless the dealer also has one,
+reward +1, 0 or -1 at the end, gamma = 1. The player always hits below 12, so the
+decisions are made in the 200 states
+
+``(usable ace 0/1, player sum 12..21, dealer's showing card 1..10)``,
+
+stored as arrays of shape ``(2, 10, 10)`` (values, policies) or ``(2, 10, 10, 2)``
+(action values; actions ``STICK = 0`` and ``HIT = 1`` as in gymnasium).
+
+Why a simulator of our own: gymnasium's environment draws every card with
+``np_random.choice(list)`` and steps one episode at a time, about 0.6 ms per episode on
+the book's (loaded) machine, so the millions of episodes of Figures 5.1 and 5.2 would
+take minutes. :func:`play` implements the same rules on numpy arrays, all episodes of a
+batch at once; the tests check it against gymnasium's episodes
+(:func:`gymnasium_episode`, which also realises exploring starts by setting the
+environment's hands) and against :func:`exact`, the infinite-deck game solved by
+dynamic programming: the values of a policy, or the optimal ones.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+from . import _checks
+
+__all__ = [
+    "HIT",
+    "STICK",
+    "Exact",
+    "exact",
+    "gymnasium_episode",
+    "mc_es",
+    "mc_prediction",
+    "play",
+    "stick_on",
+]
+
+STICK, HIT = 0, 1
+SHAPE = (2, 10, 10)  # usable ace, player sum 12..21, dealer card 1..10
+CARDS = np.array([1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 10, 10, 10])
+_P_CARD = {c: (4 if c == 10 else 1) / 13 for c in range(1, 11)}
+
+
+def stick_on(threshold: int = 20) -> np.ndarray:
+    """The policy that sticks on a sum of ``threshold`` or more and hits below it."""
+    threshold = _checks.positive_int("threshold", threshold)
+    pi = np.full(SHAPE, HIT, dtype=int)
+    pi[:, max(threshold - 12, 0) :, :] = STICK
+    return pi
+
+
+def _policy(pi) -> list:
+    pi = np.asarray(pi)
+    if pi.shape != SHAPE or not np.isin(pi, (STICK, HIT)).all():
+        raise ValueError(
+            f"a policy is an array of shape {SHAPE} of actions 0 (stick) and 1 (hit)"
+        )
+    return pi.astype(int).tolist()
+
+
+def _value(hand, ace):
+    """A hand's value: an ace counts 11 when that does not bust (a usable ace)."""
+    return hand + 10 if ace and hand <= 11 else hand
+
+
+def _values(hand: np.ndarray, ace: np.ndarray) -> np.ndarray:
+    return np.where(ace & (hand <= 11), hand + 10, hand)
+
+
+def _draw(rng, n: int) -> np.ndarray:
+    """``n`` cards of the infinite deck: 1 .. 10, ten four times as likely."""
+    return np.minimum(rng.integers(1, 14, n), 10)
+
+
+def _simulate(rng, pi: np.ndarray, n: int, starts: np.ndarray | None = None):
+    """``n`` episodes at once under the flat policy ``pi`` (200 actions).
+
+    ``starts``: ``None`` deals the cards (naturals included); otherwise rows
+    ``(usable ace, sum, dealer card, first action)``, exploring starts whose hand is
+    not a natural. Returns the decisions as flat arrays ``(episode, state, action)``
+    and the reward of each episode.
+    """
+    up, hole = _draw(rng, n), _draw(rng, n)
+    if starts is None:
+        p0, p1 = _draw(rng, n), _draw(rng, n)
+        hand, ace = p0 + p1, (p0 == 1) | (p1 == 1)
+        natural = ace & (hand == 11)
+        low = np.flatnonzero(_values(hand, ace) < 12)
+        while low.size:  # the player always hits below 12
+            c = _draw(rng, low.size)
+            hand[low] += c
+            ace[low] |= c == 1
+            low = low[_values(hand[low], ace[low]) < 12]
+        first = None
+    else:
+        usable, total, up, first = (np.asarray(col) for col in np.asarray(starts).T)
+        ace = usable.astype(bool)
+        hand = np.where(ace, total - 10, total)
+        natural = np.zeros(n, dtype=bool)
+    reward = np.zeros(n)
+    active = np.arange(n)
+    episode, state, action, stuck = [], [], [], []
+    while active.size:
+        h, a = hand[active], ace[active]
+        usable = a & (h <= 11)
+        s = 100 * usable + 10 * (np.where(usable, h + 10, h) - 12) + up[active] - 1
+        act = pi[s] if first is None or episode else first[active]
+        episode.append(active)
+        state.append(s)
+        action.append(act)
+        stuck.append(active[act == STICK])
+        hit = active[act == HIT]
+        natural[hit] = False  # a natural counts only if the player sticks on it
+        c = _draw(rng, hit.size)
+        hand[hit] += c
+        ace[hit] |= c == 1
+        bust = hand[hit] > 21
+        reward[hit[bust]] = -1.0
+        active = hit[~bust]
+    stuck = np.concatenate(stuck)
+    d_hand, d_ace = up[stuck] + hole[stuck], (up[stuck] == 1) | (hole[stuck] == 1)
+    d_natural = d_ace & (d_hand == 11)
+    low = np.flatnonzero(_values(d_hand, d_ace) < 17)
+    while low.size:  # the dealer hits below 17 and sticks on a soft 17
+        c = _draw(rng, low.size)
+        d_hand[low] += c
+        d_ace[low] |= c == 1
+        low = low[_values(d_hand[low], d_ace[low]) < 17]
+    player, dealer = _values(hand[stuck], ace[stuck]), _values(d_hand, d_ace)
+    r = np.where(dealer > 21, 1.0, np.sign(player - dealer))
+    reward[stuck] = np.where(natural[stuck] & ~d_natural, 1.0, r)
+    flat = (np.concatenate(x) for x in (episode, state, action))
+    return *flat, reward
+
+
+def play(pi, episodes: int, seed: int | None = None):
+    """Play ``episodes`` episodes of policy ``pi`` from the deal.
+
+    Returns ``(episode, state, action, reward)``: one entry per decision (the flat
+    state index ``100 * ace + 10 * (sum - 12) + dealer - 1``) and the final reward
+    (+1, 0 or -1) of each episode; cards from ``numpy.random.default_rng(seed)``.
+    """
+    flat = np.asarray(_policy(pi)).ravel()
+    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    return _simulate(np.random.default_rng(seed), flat, episodes)
+
+
+def _checkpoints(episodes, checkpoints) -> list[int]:
+    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    marks = sorted({episodes, *(checkpoints or ())})
+    if marks[0] < 1 or marks[-1] > episodes:
+        raise ValueError(f"checkpoints must lie in 1 .. {episodes}, got {checkpoints}")
+    return marks
+
+
+def _chunks(marks, size):
+    """Batch sizes that reach every checkpoint exactly; ``(size, mark or None)``."""
+    done = 0
+    for mark in marks:
+        while done < mark:
+            step = min(size, mark - done)
+            done += step
+            yield step, mark if done == mark else None
+
+
+def mc_prediction(
+    pi, episodes: int, seed: int | None = None, checkpoints=()
+) -> dict[int, np.ndarray]:
+    """First-visit Monte Carlo prediction of ``V_pi`` with sample means.
+
+    No state repeats within a blackjack episode, so first-visit and every-visit MC
+    coincide, and every state of an episode is followed by the same return, the
+    final reward. Episodes are simulated 100 000 at a time (sample means do not
+    depend on the order). Returns ``{n: V after n episodes}`` for each checkpoint and
+    for ``episodes``, of shape (2, 10, 10); states never visited are ``nan``.
+    """
+    flat = np.asarray(_policy(pi)).ravel()
+    marks = _checkpoints(episodes, checkpoints)
+    rng = np.random.default_rng(seed)
+    total, count, out = np.zeros(200), np.zeros(200), {}
+    for size, mark in _chunks(marks, 100_000):
+        ep, s, _, reward = _simulate(rng, flat, size)
+        total += np.bincount(s, reward[ep], minlength=200)
+        count += np.bincount(s, minlength=200)
+        if mark is not None:
+            with np.errstate(invalid="ignore", divide="ignore"):
+                out[mark] = (total / count).reshape(SHAPE)
+    return out
+
+
+def mc_es(
+    episodes: int, seed: int | None = None, pi0=None, batch: int = 1000, checkpoints=()
+) -> dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Monte Carlo with exploring starts (S&B section 5.3) on blackjack.
+
+    Each episode starts in a state and action drawn uniformly from the 200 x 2, then
+    follows the greedy policy; every pair visited moves ``Q`` to the mean of all its
+    returns so far, and the policy becomes greedy in ``Q`` (a tie keeps the current
+    action). S&B improve the policy after every episode; here the episodes run
+    ``batch`` at a time with the policy held fixed within a batch (``batch=1`` is
+    S&B's algorithm). ``pi0`` defaults to :func:`stick_on` ``(20)``. Returns
+    ``{n: (Q, pi, N)}`` after ``n`` episodes for each checkpoint and for
+    ``episodes``: ``Q`` and the visit counts ``N`` of shape (2, 10, 10, 2), the greedy
+    policy of shape (2, 10, 10).
+    """
+    pi = np.asarray(_policy(stick_on(20) if pi0 is None else pi0)).ravel()
+    marks = _checkpoints(episodes, checkpoints)
+    batch = _checks.positive_int("batch", batch, allow_zero=False)
+    rng = np.random.default_rng(seed)
+    total, N, out = np.zeros(400), np.zeros(400), {}
+    for size, mark in _chunks(marks, batch):
+        starts = rng.integers((0, 12, 1, 0), (2, 22, 11, 2), (size, 4))
+        ep, s, a, reward = _simulate(rng, pi, size, starts)
+        total += np.bincount(2 * s + a, reward[ep], minlength=400)
+        N += np.bincount(2 * s + a, minlength=400)
+        Q = np.divide(total, N, out=np.zeros(400), where=N > 0).reshape(200, 2)
+        pi = np.where(
+            Q[:, HIT] > Q[:, STICK], HIT, np.where(Q[:, HIT] < Q[:, STICK], STICK, pi)
+        )
+        if mark is not None:
+            out[mark] = (
+                Q.reshape(SHAPE + (2,)),
+                pi.reshape(SHAPE).copy(),
+                N.reshape(SHAPE + (2,)),
+            )
+    return out
+
+
+@cache
+def _dealer(hand: int, ace: bool) -> tuple[float, ...]:
+    """P(dealer ends on 17, 18, 19, 20, 21, bust) from a hand (hard sum, any ace)."""
+    value = _value(hand, ace)
+    if hand > 21:
+        return (0.0,) * 5 + (1.0,)
+    if value >= 17:
+        return tuple(float(value == v) for v in range(17, 22)) + (0.0,)
+    out = np.zeros(6)
+    for c, p in _P_CARD.items():
+        out += p * np.array(_dealer(hand + c, ace or c == 1))
+    return tuple(out.tolist())
+
+
+def _stick(player: int, up: int) -> float:
+    """The expected reward of sticking on ``player`` (no natural) against ``up``."""
+    final = np.zeros(6)
+    for hole, p in _P_CARD.items():
+        final += p * np.array(_dealer(up + hole, up == 1 or hole == 1))
+    win = final[5] + sum(final[v - 17] for v in range(17, 22) if v < player)
+    lose = sum(final[v - 17] for v in range(17, 22) if v > player)
+    return float(win - lose)
+
+
+@dataclass(frozen=True)
+class Exact:
+    """The exact solution: ``V`` and ``Q`` on the 200 states (no natural), the
+    (greedy) policy ``pi``, and ``V_visits``: what first-visit MC averages to,
+    ``V`` with the naturals dealt into (21, usable ace) mixed in."""
+
+    V: np.ndarray
+    Q: np.ndarray
+    pi: np.ndarray
+    V_visits: np.ndarray
+
+
+def exact(pi=None) -> Exact:
+    """The infinite-deck game solved by dynamic programming.
+
+    With ``pi`` (an array of shape (2, 10, 10)): its values ``V_pi`` and ``Q_pi``;
+    without: the optimal ``V_*``, ``Q_*`` and a greedy ``pi_*`` (ties: stick). Hitting
+    raises the hard sum, so one backward pass over the sums is exact: first the
+    hands without a usable ace from 21 down to 12, then those with one.
+    """
+    rules = None if pi is None else np.asarray(_policy(pi))
+    Q = np.zeros(SHAPE + (2,))
+    V = np.zeros(SHAPE)
+
+    def value(hand, ace, d):  # of the hand after a hit
+        if hand > 21:
+            return -1.0
+        return V[int(ace and hand <= 11), _value(hand, ace) - 12, d]
+
+    for usable in (0, 1):
+        for total in range(21, 11, -1):
+            hand = total - 10 if usable else total
+            for d in range(10):
+                Q[usable, total - 12, d, STICK] = _stick(total, d + 1)
+                Q[usable, total - 12, d, HIT] = sum(
+                    p * value(hand + c, bool(usable) or c == 1, d)
+                    for c, p in _P_CARD.items()
+                )
+                q = Q[usable, total - 12, d]
+                if rules is None:
+                    a = HIT if q[HIT] > q[STICK] else STICK
+                else:
+                    a = rules[usable, total - 12, d]
+                V[usable, total - 12, d] = q[a]
+    best = np.where(Q[..., HIT] > Q[..., STICK], HIT, STICK)
+    policy = best if rules is None else rules
+    return Exact(V, Q, policy, _visit_values(V, policy))
+
+
+def _visit_values(V, pi) -> np.ndarray:
+    """``V`` with (21, usable ace) replaced by the visit-weighted mean of naturals
+    (dealt, value ``1 - P(dealer natural)``) and other arrivals (value ``V``)."""
+    out = V.copy()
+    for d in range(10):
+        # probability mass of the player's hands (hard sum, ace) before each decision
+        mass = np.zeros((32, 2))
+        natural = 2 * _P_CARD[1] * _P_CARD[10]
+        for c0, p0 in _P_CARD.items():
+            for c1, p1 in _P_CARD.items():
+                if {c0, c1} != {1, 10}:
+                    mass[c0 + c1, int(c0 == 1 or c1 == 1)] += p0 * p1
+        arrivals = 0.0
+        for hand in range(2, 22):
+            for ace in (0, 1):
+                m, total = mass[hand, ace], _value(hand, bool(ace))
+                if m == 0:
+                    continue
+                usable = int(ace and hand <= 11)
+                if total == 21 and usable:
+                    arrivals += m
+                if total >= 12 and pi[usable, total - 12, d] == STICK:
+                    continue
+                for c, p in _P_CARD.items():
+                    if hand + c <= 21:
+                        mass[hand + c, int(ace or c == 1)] += m * p
+        up_natural = _P_CARD[10] if d == 0 else _P_CARD[1] if d == 9 else 0.0
+        v_natural = 1.0 - up_natural  # the player's natural wins unless the dealer's
+        if pi[1, 9, d] == HIT:
+            v_natural = V[1, 9, d]  # hitting a natural forfeits it
+        out[1, 9, d] = (natural * v_natural + arrivals * V[1, 9, d]) / (
+            natural + arrivals
+        )
+    return out
+
+
+def gymnasium_episode(env, pi, start=None, action=None):
+    """One episode of gymnasium's ``Blackjack-v1`` (``sab=True``) under ``pi``.
+
+    ``env`` is the unwrapped environment; ``start = (ace, sum, dealer)`` with
+    ``action`` is an exploring start, realised by setting the environment's hands
+    (``env.player``, ``env.dealer``) after ``reset``: a usable ace with sum ``s`` is
+    ``[1, s - 11]`` (``[1, 5, 5]`` for 21, not a natural), otherwise ``[10, s - 10]``
+    (``[10, 9, 2]`` for 21). Below 12 the player hits. Returns what :func:`play`
+    returns for one episode: the decision states and the final reward.
+    """
+    rules = _policy(pi)
+    obs, _ = env.reset()
+    if start is not None:
+        usable, total, up = start
+        if usable:
+            env.player = [1, total - 11] if total < 21 else [1, 5, 5]
+        else:
+            env.player = [10, total - 10] if total < 21 else [10, 9, 2]
+        env.dealer[0] = up
+        obs = (total, up, usable)
+    visited, reward, terminated = [], 0.0, False
+    while obs[0] < 12:
+        obs, reward, terminated, *_ = env.step(HIT)
+    while not terminated:
+        total, up, usable = obs
+        visited.append((int(usable), total - 12, up - 1))
+        a = action if action is not None and len(visited) == 1 else None
+        a = rules[usable][total - 12][up - 1] if a is None else a
+        obs, reward, terminated, *_ = env.step(a)
+    return visited, int(reward)
