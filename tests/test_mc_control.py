@@ -160,3 +160,18 @@ def test_random_walk_batches_td_beats_mc():
     assert np.mean(out["TD"][20:] < out["MC"][20:]) > 0.9
     with pytest.raises(ValueError):
         batch.random_walk_batches(runs=0)
+
+
+def test_on_policy_mc_control_epsilon_greedy_and_glie():
+    ex = bj.exact()
+    gap = np.abs(ex.Q[..., bj.HIT] - ex.Q[..., bj.STICK])
+    Q, pi, N = bj.mc_control(300_000, seed=0, epsilon=0.1, batch=5000)[300_000]
+    assert N.min() > 0  # epsilon-soft: every pair is tried
+    assert np.all(pi[gap > 0.2] == ex.pi[gap > 0.2])
+    # 1/k decays so fast that some pairs are never tried in 300 000 episodes
+    *_, N_glie = bj.mc_control(300_000, seed=0, epsilon="glie", batch=5000)[300_000]
+    assert (N_glie == 0).sum() > (N == 0).sum()
+    with pytest.raises(ValueError):
+        bj.mc_control(10, epsilon="1/k")
+    with pytest.raises(ValueError):
+        bj.mc_control(10, epsilon=1.5)

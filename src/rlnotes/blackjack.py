@@ -36,6 +36,7 @@ __all__ = [
     "Exact",
     "exact",
     "gymnasium_episode",
+    "mc_control",
     "mc_es",
     "mc_prediction",
     "play",
@@ -79,8 +80,11 @@ def _draw(rng, n: int) -> np.ndarray:
     return np.minimum(rng.integers(1, 14, n), 10)
 
 
-def _simulate(rng, pi: np.ndarray, n: int, starts: np.ndarray | None = None):
+def _simulate(rng, pi: np.ndarray, n: int, starts=None, epsilon=None):
     """``n`` episodes at once under the flat policy ``pi`` (200 actions).
+
+    ``epsilon`` (one per episode): act at random with that probability instead,
+    the epsilon-greedy policy around ``pi``.
 
     ``starts``: ``None`` deals the cards (naturals included); otherwise rows
     ``(usable ace, sum, dealer card, first action)``, exploring starts whose hand is
@@ -112,6 +116,9 @@ def _simulate(rng, pi: np.ndarray, n: int, starts: np.ndarray | None = None):
         usable = a & (h <= 11)
         s = 100 * usable + 10 * (np.where(usable, h + 10, h) - 12) + up[active] - 1
         act = pi[s] if first is None or episode else first[active]
+        if epsilon is not None:
+            explore = rng.random(active.size) < epsilon[active]
+            act = np.where(explore, rng.integers(0, 2, active.size), act)
         episode.append(active)
         state.append(s)
         action.append(act)
@@ -218,6 +225,54 @@ def mc_es(
     for size, mark in _chunks(marks, batch):
         starts = rng.integers((0, 12, 1, 0), (2, 22, 11, 2), (size, 4))
         ep, s, a, reward = _simulate(rng, pi, size, starts)
+        total += np.bincount(2 * s + a, reward[ep], minlength=400)
+        N += np.bincount(2 * s + a, minlength=400)
+        Q = np.divide(total, N, out=np.zeros(400), where=N > 0).reshape(200, 2)
+        pi = np.where(
+            Q[:, HIT] > Q[:, STICK], HIT, np.where(Q[:, HIT] < Q[:, STICK], STICK, pi)
+        )
+        if mark is not None:
+            out[mark] = (
+                Q.reshape(SHAPE + (2,)),
+                pi.reshape(SHAPE).copy(),
+                N.reshape(SHAPE + (2,)),
+            )
+    return out
+
+
+def mc_control(
+    episodes: int,
+    seed: int | None = None,
+    epsilon=0.1,
+    batch: int = 1000,
+    checkpoints=(),
+) -> dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """On-policy first-visit MC control with an epsilon-greedy policy (S&B 5.4).
+
+    Episodes start from the deal (no exploring starts) and follow the
+    epsilon-greedy policy around the greedy policy in ``Q``; ``Q`` is the mean of
+    the returns after each visited pair. ``epsilon`` is a number, or ``"glie"`` for
+    the schedule ``epsilon_k = 1 / k`` over episodes ``k = 1, 2, ...``. As in
+    :func:`mc_es`, the episodes run ``batch`` at a time with the policy fixed within
+    a batch, and the result is ``{n: (Q, greedy pi, N)}``.
+    """
+    glie = isinstance(epsilon, str)
+    if glie and epsilon != "glie":
+        raise ValueError(
+            f"epsilon must be a number in [0, 1] or 'glie', got {epsilon!r}"
+        )
+    if not glie:
+        epsilon = _checks.unit_interval("epsilon", epsilon)
+    marks = _checkpoints(episodes, checkpoints)
+    batch = _checks.positive_int("batch", batch, allow_zero=False)
+    rng = np.random.default_rng(seed)
+    pi = np.asarray(stick_on(20)).ravel()
+    total, N, out, done = np.zeros(400), np.zeros(400), {}, 0
+    for size, mark in _chunks(marks, batch):
+        k = np.arange(done + 1, done + size + 1)
+        eps = 1.0 / k if glie else np.full(size, epsilon)
+        ep, s, a, reward = _simulate(rng, pi, size, epsilon=eps)
+        done += size
         total += np.bincount(2 * s + a, reward[ep], minlength=400)
         N += np.bincount(2 * s + a, minlength=400)
         Q = np.divide(total, N, out=np.zeros(400), where=N > 0).reshape(200, 2)
