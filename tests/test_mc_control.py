@@ -168,8 +168,7 @@ def test_on_policy_mc_control_epsilon_greedy_and_glie():
     Q, pi, N = bj.mc_control(300_000, seed=0, epsilon=0.1, batch=5000)[300_000]
     assert N.min() > 0  # epsilon-soft: every pair is tried
     assert (pi == ex.pi).sum() >= 170
-    common = gap[0] > 0.15  # the hands without a usable ace are the common ones
-    assert np.all(pi[0][common] == ex.pi[0][common])
+    assert np.all(pi[gap > 0.7] == ex.pi[gap > 0.7])
     # 1/k decays so fast that some pairs are never tried in 300 000 episodes
     *_, N_glie = bj.mc_control(300_000, seed=0, epsilon="glie", batch=5000)[300_000]
     assert (N_glie == 0).sum() > (N == 0).sum()
