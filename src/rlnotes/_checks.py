@@ -23,6 +23,8 @@ def _not_a_number(x) -> str | None:
         return f"a bool {x!r}"
     if isinstance(x, complex | np.complexfloating):
         return f"a complex number {x!r}"
+    if x is None:
+        return "None"
     return None
 
 
@@ -246,6 +248,15 @@ def positive_int(name: str, value, allow_zero: bool = True) -> int:
     if value < low:
         raise ValueError(f"{name} must be >= {low}, got {value}")
     return int(value)
+
+
+def finite_real(name: str, value) -> float:
+    """``value`` as a finite float (a reward, say); bools and strings refused."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, Real):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
+    if not np.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value}")
+    return float(value)
 
 
 def positive_real(name: str, value) -> float:

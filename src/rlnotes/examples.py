@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _checks
 from .grid import GridMDP, build
 from .models import MDP, MRP, MarkovChain
 
@@ -216,6 +217,7 @@ def russell_norvig_4x3(reward: float = -0.04, gamma: float = 1.0) -> GridMDP:
     ``0.812 0.868 0.918 / 0.762 . 0.660 / 0.705 0.655 0.611 0.388``. Use
     ``gamma < 1`` for ``reward >= 0``, where the undiscounted values diverge.
     """
+    reward = _checks.finite_real("reward", reward)
     return build(
         RUSSELL_NORVIG_4X3_MAP,
         step_reward=reward,

@@ -136,6 +136,12 @@ def run_episodes(
         getattr(agent, "learn", None)
     ):
         raise TypeError(f"agent must have predict(s) and learn(...), got {agent!r}")
+    if not callable(getattr(env, "reset", None)) or not callable(
+        getattr(env, "step", None)
+    ):
+        raise TypeError(
+            f"env must be a gymnasium environment with reset() and step(), got {env!r}"
+        )
     end_episode = getattr(agent, "end_episode", None)
     update = agent.learn if learn else None
     bar = _progress_bar(episodes) if progress else None

@@ -1,0 +1,79 @@
+"""scripts/badinput.py: every malformed input of its catalogue is refused with a
+message naming the problem (issue 10), except the known gaps listed here."""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+#: Cases still taken silently, left to the module's owner (engine: rlnotes.chains
+#: checks that P is square, finite and non-negative but not that its rows sum to 1,
+#: and converts sparse complex data with only a ComplexWarning). A fixed gap may
+#: be removed from this set; a new failure may not be added without a reason.
+KNOWN_GAPS = {
+    "communication_classes: not stochastic",
+    "period: not stochastic",
+    "communication_classes: sparse complex",
+}
+
+
+@pytest.fixture(scope="module")
+def badinput():
+    spec = importlib.util.spec_from_file_location(
+        "badinput", ROOT / "scripts" / "badinput.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["badinput"] = module  # dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_malformed_input_is_refused(badinput):
+    counts, failures = badinput.run(limit=30.0)
+    unexpected = [
+        f"{outcome} [{c.group}] {c.name}: {detail}"
+        for outcome, c, detail in failures
+        if c.name not in KNOWN_GAPS
+    ]
+    assert not unexpected, "\n".join(unexpected)
+    assert counts.get("unavailable", 0) == 0  # every case's function exists
+    assert counts["refused"] >= len(badinput.CASES) - len(KNOWN_GAPS)
+
+
+def test_the_harness_tells_refusals_from_the_rest(badinput):
+    """The classifier itself: silent acceptance, a message not naming the argument,
+    another exception type and a hang are each not counted as refused."""
+
+    def case(call, *words):
+        return badinput.Case("test", "case", call, words)
+
+    def silent():
+        return 1
+
+    def vague():
+        raise ValueError("something went wrong")
+
+    def named():
+        raise TypeError("gamma must be a real number, got str")
+
+    def other():
+        raise KeyError("gamma")
+
+    def forever():
+        while True:
+            pass
+
+    assert badinput.classify(case(silent, "gamma"), 5)[0] == "accepted"
+    assert badinput.classify(case(vague, "gamma"), 5)[0] == "unclear"
+    assert badinput.classify(case(named, "gamma"), 5)[0] == "refused"
+    assert badinput.classify(case(other, "gamma"), 5)[0] == "unclear"
+    assert badinput.classify(case(forever, "gamma"), 0.2)[0] == "hung"
+    # One-letter names are whole words: "P" is not found in "shape".
+    assert badinput.classify(case(lambda: named(), "P"), 5)[0] == "unclear"
+    assert badinput._names("P row 0 sums to 2", "P")
+    assert not badinput._names("R must have shape (2,)", "P")
+    assert badinput._names("policy row 0", "polic*")
+    assert not badinput._names("policy row 0", "polic")
