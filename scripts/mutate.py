@@ -26,6 +26,7 @@ separately and not counted in the kill rate.
 Usage::
 
     python scripts/mutate.py [--modules policies,dp] [--jobs 2] [--list]
+    python scripts/mutate.py --modules policies --keys survivors.txt
 """
 
 from __future__ import annotations
@@ -47,9 +48,14 @@ EQUIVALENT = ROOT / "scripts" / "mutate_equivalent.txt"
 
 #: module -> the unit-test files that exercise it (kept small: each mutant runs them).
 MODULES = {
-    "policies": ["test_policies.py", "test_behaviour.py", "test_dp.py"],
+    "policies": [
+        "test_policies.py",
+        "test_behaviour.py",
+        "test_dp.py",
+        "test_mutants_policies.py",
+    ],
     "returns": ["test_returns.py", "test_validation.py"],
-    "schedules": ["test_agents.py", "test_validation.py"],
+    "schedules": ["test_agents.py", "test_validation.py", "test_mutants_schedules.py"],
     "mc": ["test_prediction.py", "test_behaviour.py"],
     "td": ["test_prediction.py", "test_behaviour.py"],
     "chains": ["test_chains.py", "test_models.py"],
@@ -478,8 +484,9 @@ class _Runner:
     """pytest plugin: after collection, runs the whole mutation loop in place of
     pytest's own test loop (items are collected once; each mutant is a fork)."""
 
-    def __init__(self, selected, jobs, timeout_factor=4.0):
+    def __init__(self, selected, jobs, timeout_factor=4.0, keys=None):
         self.selected, self.jobs, self.factor = selected, jobs, timeout_factor
+        self.keys = keys
         self.rows, self.survivors, self.failed = [], [], None
 
     def pytest_runtestloop(self, session):
@@ -501,6 +508,8 @@ class _Runner:
             t0 = time.monotonic()
             files = set(MODULES[module])
             todo = mutants(module)
+            if self.keys is not None:
+                todo = [m for m in todo if m.key in self.keys]
             queue = []
             for m in todo:
                 if m.key in equivalent:
@@ -621,6 +630,11 @@ def main(argv=None) -> int:
         "--jobs", type=int, default=int(os.environ.get("MUTATE_JOBS", 2))
     )
     parser.add_argument("--list", action="store_true", help="list the mutants and stop")
+    parser.add_argument(
+        "--keys",
+        help="run only the mutants whose keys this file lists (e.g. the 'key:' lines "
+        "of an earlier run's survivors): to check that new tests kill them",
+    )
     args = parser.parse_args(argv)
     selected = [m.strip() for m in args.modules.split(",") if m.strip()]
     unknown = [m for m in selected if m not in MODULES]
@@ -644,7 +658,16 @@ def main(argv=None) -> int:
     for module in selected:
         importlib.import_module(f"rlnotes.{module}")
     files = sorted({t for m in selected for t in MODULES[m]})
-    runner = _Runner(selected, max(1, args.jobs))
+    keys = None
+    if args.keys:
+        keys = set()
+        for line in Path(args.keys).read_text().splitlines():
+            line = line.strip()
+            if line.startswith("key: "):
+                line = line[len("key: ") :]
+            if line and not line.startswith("#"):
+                keys.add(line)
+    runner = _Runner(selected, max(1, args.jobs), keys=keys)
     pytest.main(
         [*(str(ROOT / "tests" / f) for f in files), *PYTEST_ARGS], plugins=[runner]
     )
