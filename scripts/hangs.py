@@ -41,8 +41,8 @@ def _loop_env():
 
 
 class _Stubborn:
-    """An agent that always takes action 0 (on the maze: into the wall above the
-    start, for ever) and learns nothing."""
+    """An agent that always takes action 0 ("up": in the windy gridworld, against
+    the top edge for ever, never reaching the goal) and learns nothing."""
 
     def predict(self, s):
         return 0
@@ -84,12 +84,13 @@ def case_td0_prediction():
 
 
 def case_gym_make_none():
-    """A registered id (an MDPEnv) from gymnasium.make, run with max_steps=None."""
+    """A registered id (an MDPEnv) from gymnasium.make, run with max_steps=None:
+    before, this id had no time limit."""
     import gymnasium
 
     from rlnotes import run_episodes
 
-    env = gymnasium.make("rlnotes/Maze-5x5-v0")
+    env = gymnasium.make("rlnotes/WindyGridworld-v0")
     df = run_episodes(_Stubborn(), env, episodes=2, max_steps=None, seed=0)
     return (
         f"returned: gymnasium TimeLimit max_episode_steps={env.spec.max_episode_steps}; "
@@ -143,7 +144,7 @@ CASES = [
     ("run_episodes, never-terminating MDPEnv, default max_steps", case_run_episodes),
     ("mc.mc_prediction, never-terminating MDPEnv, default max_steps", case_mc_prediction),
     ("td.td0_prediction, never-terminating MDPEnv, default max_steps", case_td0_prediction),
-    ("run_episodes(max_steps=None), gymnasium.make('rlnotes/Maze-5x5-v0')", case_gym_make_none),
+    ("run_episodes(max_steps=None), gymnasium.make('rlnotes/WindyGridworld-v0')", case_gym_make_none),
     ("gymnasium.make: max_episode_steps of every registered id", case_gym_make_ids),
     ("dp.value_iteration, gamma=1, 1 state, no absorbing state", case_value_iteration),
     ("dp.value_iteration, gamma=1, 200-state cycle, no absorbing state", case_value_iteration_big),
