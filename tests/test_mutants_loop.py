@@ -1,6 +1,9 @@
 """Behaviour of rlnotes.loop that the mutation run (scripts/mutate.py) found
 unchecked, and the env check added for scripts/badinput.py."""
 
+import inspect
+import re
+
 import gymnasium as gym
 import pytest
 
@@ -33,3 +36,41 @@ def test_run_episodes_takes_any_env_with_reset_and_step():
     assert frame["steps"].tolist() == [1, 1] and frame["terminated"].all()
     walk = gym.make("rlnotes/RandomWalk-v0")
     assert rl.run_episodes(Scripted(RIGHT), walk, 1)["steps"][0] == 3
+
+
+def cycle_env():
+    from test_loop import cycle_env
+
+    return cycle_env()
+
+
+def test_the_default_limit_is_the_documented_10_000_steps():
+    assert rl.loop.MAX_STEPS == 10_000
+    for fn in (rl.run_episodes, rl.mc.mc_prediction, rl.td.td0_prediction):
+        assert inspect.signature(fn).parameters["max_steps"].default == 10_000
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda env: rl.run_episodes(
+            rl.agents.QLearningAgent(0.5, 0.9, n_actions=1), env, 1
+        ),
+        lambda env: rl.mc.mc_prediction(env, [[1.0], [1.0]], 1, 0.9),
+        lambda env: rl.td.td0_prediction(env, [[1.0], [1.0]], 1, 0.1, 0.9),
+    ],
+)
+def test_the_limit_warning_points_at_the_callers_line(call):
+    """stacklevel: the warning names the line that called run_episodes (or the
+    prediction method), here this file, not rlnotes' internals."""
+    with pytest.warns(rl.loop.EpisodeLimitWarning) as record:
+        call(cycle_env())
+    assert len(record) == 1 and record[0].filename == __file__
+
+
+def test_the_progress_bar_counts_episodes(capsys):
+    env = gym.make("rlnotes/RandomWalk-v0")
+    rl.run_episodes(Scripted(RIGHT), env, 2, progress=True)
+    err = capsys.readouterr().err
+    assert "episodes: 100%" in err and "2/2 [" in err
+    assert re.search(r"episode/s|s/episode", err)  # the unit, whatever the rate

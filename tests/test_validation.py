@@ -481,7 +481,7 @@ def test_bad_greedy_input():
         ([1.0, math.inf], ValueError, "rewards contains NaN or infinite"),
         ("1, 2", TypeError, "rewards must be an array of numbers, got a string"),
         (["a"], TypeError, "rewards must be an array of numbers"),
-        ([1.0, None], TypeError, "got None at rewards\[1\]"),
+        ([1.0, None], TypeError, r"got None at rewards\[1\]"),
     ],
 )
 def test_bad_rewards(rewards, error, match):
