@@ -8,7 +8,6 @@ import gymnasium as gym
 import pytest
 
 import rlnotes as rl
-
 from test_loop import RIGHT, Scripted
 
 

@@ -7,7 +7,6 @@ import pytest
 
 import rlnotes as rl
 from rlnotes.policies import greedy_actions
-
 from test_policies import corridor_mdp
 
 
