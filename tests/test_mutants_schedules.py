@@ -18,12 +18,39 @@ def test_probabilities_take_the_closed_unit_interval(value):
 
 @pytest.mark.parametrize("value", [-1e-12, 1.0 + 1e-12, 1.5, 2.0, -1.0])
 def test_probabilities_outside_the_unit_interval_are_refused(value):
-    with pytest.raises(ValueError, match=r"epsilon must be in \[0, 1\]"):
+    # Anchored: each message starts with the argument's own name.
+    with pytest.raises(ValueError, match=r"^epsilon must be in \[0, 1\]"):
         S.Constant(value)
-    with pytest.raises(ValueError, match=r"end must be in \[0, 1\]"):
+    with pytest.raises(ValueError, match=r"^start must be in \[0, 1\]"):
+        S.LinearDecay(start=value, end=0.5, steps=3)
+    with pytest.raises(ValueError, match=r"^end must be in \[0, 1\]"):
         S.LinearDecay(start=0.5, end=value, steps=3)
-    with pytest.raises(ValueError, match=r"start must be in \[0, 1\]"):
+    with pytest.raises(ValueError, match=r"^start must be in \[0, 1\]"):
         S.ExponentialDecay(start=value, decay=0.5)
+    with pytest.raises(ValueError, match=r"^end must be in \[0, 1\]"):
+        S.ExponentialDecay(start=0.5, decay=0.5, end=value)
+    with pytest.raises(ValueError, match=r"^decay must be in \[0, 1\]"):
+        S.ExponentialDecay(start=0.5, decay=value + 1.0 if value > 0 else value)
+
+
+def test_steps_message_names_steps():
+    with pytest.raises(ValueError, match=r"^steps must be >= 1"):
+        S.LinearDecay(start=0.5, end=0.1, steps=0)
+
+
+def test_fields_are_stored_converted():
+    """The checked values are what the schedule keeps: floats (and an int steps),
+    whatever numeric type was given."""
+    c = S.Constant(1)
+    assert type(c.value) is float
+    linear = S.LinearDecay(start=1, end=0, steps=np.int64(4))
+    assert (type(linear.start), type(linear.end), type(linear.steps)) == (
+        float,
+        float,
+        int,
+    )
+    exp = S.ExponentialDecay(start=1, decay=np.float32(0.5), end=0)
+    assert (type(exp.start), type(exp.end), type(exp.decay)) == (float, float, float)
 
 
 @pytest.mark.parametrize("value", [True, False, np.True_])
