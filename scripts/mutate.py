@@ -57,7 +57,13 @@ MODULES = {
     "returns": ["test_returns.py", "test_validation.py"],
     "schedules": ["test_agents.py", "test_validation.py", "test_mutants_schedules.py"],
     "mc": ["test_prediction.py", "test_behaviour.py", "test_mutants_mc.py"],
-    "td": ["test_prediction.py", "test_behaviour.py", "test_mutants_mc.py"],
+    # test_nstep.py: n_step_td_prediction and td_lambda_prediction live in td.py too.
+    "td": [
+        "test_prediction.py",
+        "test_behaviour.py",
+        "test_mutants_mc.py",
+        "test_nstep.py",
+    ],
     "chains": ["test_chains.py", "test_models.py"],
     "agents": ["test_agents.py", "test_behaviour.py"],
     "loop": ["test_loop.py", "test_behaviour.py", "test_mutants_loop.py"],
