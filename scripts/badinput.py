@@ -28,6 +28,7 @@ import argparse
 import re
 import signal
 import sys
+import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -1324,9 +1325,13 @@ def _alarm(signum, frame):
 
 
 def classify(c: Case, limit: float) -> tuple[str, str]:
-    """(outcome, detail): refused, accepted, unclear, hung or unavailable."""
-    signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, limit)
+    """(outcome, detail): refused, accepted, unclear, hung or unavailable.
+
+    The guard is SIGALRM; an alarm already set (pytest-timeout's) is put back after,
+    with the time it has left, so the outer guard keeps working."""
+    t0 = time.monotonic()
+    outer_handler = signal.signal(signal.SIGALRM, _alarm)
+    outer, _ = signal.setitimer(signal.ITIMER_REAL, limit)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -1346,6 +1351,10 @@ def classify(c: Case, limit: float) -> tuple[str, str]:
         return "unclear", f"{type(err).__name__}: {err}"
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, outer_handler)
+        if outer > 0:
+            left = outer - (time.monotonic() - t0)
+            signal.setitimer(signal.ITIMER_REAL, max(left, 1e-3))
     return "accepted", f"returned {_short(result)}"
 
 

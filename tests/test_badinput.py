@@ -31,6 +31,7 @@ def badinput():
     return module
 
 
+@pytest.mark.timeout(600)  # 319 calls; the loaded 2-core box needs more than 120 s
 def test_every_malformed_input_is_refused(badinput):
     counts, failures = badinput.run(limit=30.0)
     unexpected = [
@@ -77,3 +78,22 @@ def test_the_harness_tells_refusals_from_the_rest(badinput):
     assert not badinput._names("R must have shape (2,)", "P")
     assert badinput._names("policy row 0", "polic*")
     assert not badinput._names("policy row 0", "polic")
+
+
+def test_the_guard_puts_an_outer_alarm_back(badinput):
+    """pytest-timeout's SIGALRM guard survives the harness's own per-case guard."""
+    import signal
+
+    def outer(signum, frame):
+        raise AssertionError("outer alarm")
+
+    previous = signal.signal(signal.SIGALRM, outer)
+    signal.setitimer(signal.ITIMER_REAL, 100.0)
+    try:
+        badinput.classify(badinput.Case("test", "case", lambda: 1, ("x",)), 5)
+        left, _ = signal.getitimer(signal.ITIMER_REAL)
+        assert 90.0 < left <= 100.0
+        assert signal.getsignal(signal.SIGALRM) is outer
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
