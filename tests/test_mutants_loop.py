@@ -65,6 +65,9 @@ def test_the_limit_warning_points_at_the_callers_line(call):
     with pytest.warns(rl.loop.EpisodeLimitWarning) as record:
         call(cycle_env())
     assert len(record) == 1 and record[0].filename == __file__
+    # The line of the call itself (inside the lambda), not the test's line below.
+    code = call.__code__
+    assert code.co_firstlineno <= record[0].lineno <= code.co_firstlineno + 2
 
 
 def test_the_progress_bar_counts_episodes(capsys):
