@@ -1,0 +1,361 @@
+"""n-step TD, the lambda-return and TD(lambda) on the 19-state walk, over many runs.
+
+Sutton & Barto's Figures 7.2, 12.3 and 12.6 average the RMS error of the first ten
+episodes over 100 runs, for a grid of step sizes and of ``n`` or ``lambda``. The
+scalar functions of :mod:`rlnotes.td` play one episode at a time; here every
+(parameter, step size, run) is a row of one array and all rows are updated
+together. The episodes of a run are concatenated (:func:`concatenate`), so one
+loop over time serves all rows however long their walks are; the updates are
+those of the online algorithms in the same order, and the tests check them
+against :func:`rlnotes.td.n_step_td_prediction` and
+:func:`rlnotes.td.td_lambda_prediction` on the same walks.
+
+:func:`episode_traces` records SARSA(lambda)'s eligibility traces at the end of
+one episode, for drawing them on a grid.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _checks
+from .agents import state_key
+from .nstep import walk_episodes
+
+__all__ = [
+    "Concatenated",
+    "concatenate",
+    "episode_traces",
+    "figure_12_3",
+    "figure_12_6",
+    "figure_7_2_sweep",
+    "lambda_return_runs",
+    "n_step_sweep",
+    "td_lambda_runs",
+]
+
+TRUE_19 = np.arange(1, 20) / 10 - 1  # S&B Example 7.1: v(i) = i / 10 - 1
+
+
+@dataclass(frozen=True)
+class Concatenated:
+    """The transitions of each run's episodes, one after the other.
+
+    ``s``, ``s1``, ``r`` are (runs, K) arrays, K the longest run's total number of
+    steps; ``episode`` the episode each step belongs to and ``t`` its time in that
+    episode, ``T`` (runs, episodes) the episode lengths. Steps after a run's last
+    episode are padding: ``s = s1 = pad`` (a state index past the walk's states)
+    and ``r = 0``, so an update there changes nothing that is read.
+    """
+
+    s: np.ndarray
+    s1: np.ndarray
+    r: np.ndarray
+    episode: np.ndarray
+    t: np.ndarray
+    T: np.ndarray
+    pad: int
+
+    @property
+    def last(self) -> np.ndarray:
+        """True at the last step of each episode (where a snapshot is taken)."""
+        nxt = np.concatenate([self.episode[:, 1:], np.full((len(self.s), 1), -1)], 1)
+        return (self.episode != nxt) & (self.episode >= 0)
+
+
+def concatenate(
+    walks: list[np.ndarray], left_reward: float = -1.0, right_reward: float = 1.0
+) -> Concatenated:
+    """Concatenate the episodes of :func:`rlnotes.nstep.walk_episodes`, run by run.
+
+    ``walks[i]`` is episode ``i`` of every run, a (runs, L + 1) array of states
+    ``0 .. n + 1``; entering ``0`` pays ``left_reward``, entering ``n + 1``
+    ``right_reward``.
+    """
+    if len(walks) == 0:
+        raise ValueError("walks is empty")
+    runs = walks[0].shape[0]
+    if any(w.ndim != 2 or w.shape[0] != runs for w in walks):
+        raise ValueError("every walk must be a (runs, length) array, same runs")
+    end = int(max(w.max() for w in walks))
+    pad = end + 1
+    T = np.array([np.argmax((w == 0) | (w == end), axis=1) for w in walks]).T
+    K = int(T.sum(axis=1).max())
+    s = np.full((runs, K), pad)
+    s1 = np.full((runs, K), pad)
+    episode = np.full((runs, K), -1)
+    t = np.zeros((runs, K), dtype=int)
+    for i in range(runs):
+        pieces = [w[i, : T[i, e] + 1] for e, w in enumerate(walks)]
+        k = int(T[i].sum())
+        s[i, :k] = np.concatenate([p[:-1] for p in pieces])
+        s1[i, :k] = np.concatenate([p[1:] for p in pieces])
+        episode[i, :k] = np.repeat(np.arange(len(walks)), T[i])
+        t[i, :k] = np.concatenate([np.arange(n) for n in T[i]])
+    r = np.where(s1 == 0, left_reward, 0.0) + np.where(s1 == end, right_reward, 0.0)
+    return Concatenated(s, s1, r, episode, t, T, pad)
+
+
+def _params(name: str, values, low: float, high: float) -> np.ndarray:
+    """A number or a 1-D array of numbers in [low, high], as a float array."""
+    values = np.atleast_1d(_checks.real_array(name, values)).astype(float)
+    if values.ndim != 1:
+        raise ValueError(f"{name} must be a number or a 1-D array")
+    if np.any(values < low) or np.any(values > high):
+        raise ValueError(f"{name} must be in [{low}, {high}]")
+    return values
+
+
+def _pair(name: str, values, low, high, alpha) -> tuple[np.ndarray, np.ndarray]:
+    values = _params(name, values, low, high)
+    alpha = _params("alpha", alpha, 0.0, 1.0)
+    try:
+        values, alpha = np.broadcast_arrays(values, alpha)
+    except ValueError:
+        raise ValueError(f"{name} and alpha must have the same length") from None
+    return values.copy(), alpha.copy()
+
+
+class _Recorder:
+    """The estimates after each episode: ``H[g, run, episode]`` (g: a setting)."""
+
+    def __init__(self, data: Concatenated, settings: int):
+        runs, episodes = data.T.shape
+        self.H = np.zeros((settings, runs, episodes, data.pad + 1))
+        self.last = data.last.T  # (K, runs)
+        self.episode = data.episode.T
+
+    def __call__(self, V: np.ndarray, k: int) -> None:
+        done = np.flatnonzero(self.last[k])
+        if done.size:
+            self.H[:, done, self.episode[k, done]] = V[:, done]
+
+    def result(self, pad: int) -> np.ndarray:
+        return self.H[..., :pad]
+
+
+def n_step_sweep(data: Concatenated, n, alpha) -> np.ndarray:
+    """n-step TD (S&B 7.1, gamma 1, ``V = 0`` at first) for many settings at once.
+
+    Setting ``g`` replays every run of ``data`` with ``n[g]`` and ``alpha[g]`` (a
+    number applies to all settings). Returns the (settings, runs, episodes, S)
+    estimates after each episode; S counts the walk's states, ends included.
+    """
+    n = np.atleast_1d(_checks.real_array("n", n))
+    if np.any(n < 1) or np.any(n != np.round(n)):
+        raise ValueError("n must be a positive integer (or an array of them)")
+    n, alpha = _pair("n", n, 1, np.inf, alpha)
+    n = n.astype(int)[:, None]
+    alpha = alpha[:, None]
+    G_count, (runs, K) = len(alpha), data.s.shape
+    S = data.pad + 1
+    V = np.zeros((G_count, runs, S))
+    flat = V.reshape(G_count, runs * S)
+    offset = np.arange(runs) * S
+    record = _Recorder(data, G_count)
+    T_step = np.take_along_axis(data.T, np.maximum(data.episode, 0), axis=1).T
+    t_step, e_step = data.t.T, data.episode.T
+    csum = np.concatenate([np.zeros((runs, 1)), np.cumsum(data.r, 1)], axis=1).T
+    s_step = data.s.T
+    run = np.arange(runs)[None, :]
+    row = np.arange(G_count)[:, None]
+    for k in range(K):
+        live = e_step[k] >= 0
+        left = T_step[k] - t_step[k]  # steps to the episode's end
+        ahead = np.minimum(n, left)  # rewards in the return
+        G = csum[np.minimum(k + ahead, K), run] - csum[k]
+        boot = live & (n < left)
+        s_boot = s_step[np.minimum(k + n, K - 1), run]
+        G += np.where(boot, flat[row, offset + s_boot], 0.0)
+        i = offset + s_step[k]
+        flat[:, i] += np.where(live, alpha * (G - flat[:, i]), 0.0)
+        record(V, k)
+    return record.result(data.pad)
+
+
+def td_lambda_runs(data: Concatenated, lam, alpha, traces: str = "accumulating"):
+    """Online TD(lambda), the backward view (S&B 12.2), for many settings at once.
+
+    As :func:`rlnotes.td.td_lambda_prediction` with gamma 1 and ``V = 0`` at first:
+    each step ``delta = R + V(S') - V(S)``, the trace of ``S`` is incremented
+    (``"accumulating"``) or set to 1 (``"replacing"``), ``V += alpha delta E``, and
+    ``E *= lam``; traces start at 0 in each episode. Settings ``lam[g]``,
+    ``alpha[g]`` and the result as in :func:`n_step_sweep`. A step size too large
+    for ``lam`` makes the estimates diverge (to inf or nan), as in S&B's figure.
+    """
+    if traces not in ("accumulating", "replacing"):
+        raise ValueError(
+            f"traces must be 'accumulating' or 'replacing', got {traces!r}"
+        )
+    lam, alpha = _pair("lam", lam, 0.0, 1.0, alpha)
+    G_count, (runs, K) = len(alpha), data.s.shape
+    S = data.pad + 1
+    V = np.zeros((runs, S, G_count))  # settings last: the gathers copy whole rows
+    E = np.zeros((runs, S, G_count))
+    record = _Recorder(data, G_count)
+    run = np.arange(runs)
+    s_step, s1_step, r_step = data.s.T, data.s1.T, data.r.T
+    keep = ~data.last.T  # after an episode's last step its traces go to 0
+    accumulate = traces == "accumulating"
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(K):
+            s, s1 = s_step[k], s1_step[k]
+            delta = r_step[k][:, None] + V[run, s1] - V[run, s]  # (runs, settings)
+            E[run, s] = E[run, s] + 1.0 if accumulate else 1.0
+            V += (alpha * delta)[:, None, :] * E
+            E *= (keep[k][:, None] * lam)[:, None, :]
+            record(V.transpose(2, 0, 1), k)
+    return record.result(data.pad)
+
+
+def lambda_return_runs(data: Concatenated, lam, alpha) -> np.ndarray:
+    """The offline lambda-return algorithm (S&B 12.1, gamma 1), many settings at once.
+
+    At the end of each episode, for ``t = 0 .. T - 1`` in order, ``V(S_t) += alpha
+    (G_t^lambda - V(S_t))``. The targets ``G_t^lambda`` use the ``V`` of the
+    episode's start, computed as ``V(S_t) + sum_{k >= t} lambda^(k - t) delta_k``
+    with that fixed ``V``: the lambda-return's error is a discounted sum of TD
+    errors. Settings and result as in :func:`td_lambda_runs`.
+    """
+    lam, alpha = _pair("lam", lam, 0.0, 1.0, alpha)
+    G_count, (runs, K) = len(alpha), data.s.shape
+    S = data.pad + 1
+    episodes = data.T.shape[1]
+    V = np.zeros((G_count, runs, S))
+    H = np.zeros((G_count, runs, episodes, S))
+    run = np.arange(runs)[:, None]
+    start = np.concatenate([np.zeros((runs, 1), int), np.cumsum(data.T, 1)], 1)
+    g = np.arange(G_count)[:, None, None]
+    lam3 = lam[:, None]
+    alpha2 = alpha[:, None]
+    with np.errstate(over="ignore", invalid="ignore"):
+        for e in range(episodes):
+            width = int(data.T[:, e].max())
+            cols = np.minimum(start[:, e][:, None] + np.arange(width), K - 1)
+            inside = np.arange(width)[None, :] < data.T[:, e][:, None]
+            s = np.where(inside, data.s[run, cols], data.pad)  # (runs, width)
+            s1 = np.where(inside, data.s1[run, cols], data.pad)
+            r = np.where(inside, data.r[run, cols], 0.0)
+            delta = r + V[g, run, s1] - V[g, run, s]  # (settings, runs, width)
+            target = V[g, run, s].copy()
+            acc = np.zeros((G_count, runs))
+            for t in range(width - 1, -1, -1):  # the errors G^lambda_t - V(S_t)
+                acc = delta[:, :, t] + lam3 * acc
+                target[:, :, t] += acc
+            runs1 = run[:, 0]
+            for t in range(width):  # then the updates in order, as S&B's algorithm
+                st = s[:, t]
+                V[:, runs1, st] += alpha2 * (target[:, :, t] - V[:, runs1, st])
+            H[:, :, e] = V
+    return H[..., : data.pad]
+
+
+def _grid(method, params, alphas, runs: int, episodes: int, seed: int, **kw):
+    """RMS error over the 19 states and the first episodes: (mean, standard error)
+    over runs, for each parameter (rows) and step size (columns)."""
+    runs = _checks.positive_int("runs", runs, allow_zero=False)
+    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    rng = np.random.default_rng(seed)
+    data = concatenate([walk_episodes(runs, 19, rng) for _ in range(episodes)])
+    params = np.asarray(params, dtype=float)
+    alphas = np.asarray(alphas, dtype=float)
+    if alphas.ndim == 1:
+        alphas = np.tile(alphas, (len(params), 1))
+    if alphas.ndim != 2 or alphas.shape[0] != len(params):
+        raise ValueError("alphas must be one list, or one list per parameter")
+    H = method(data, np.repeat(params, alphas.shape[1]), alphas.ravel(), **kw)
+    with np.errstate(over="ignore", invalid="ignore"):
+        error = H[..., 1:20] - TRUE_19
+        rms = np.sqrt((error**2).mean(axis=-1)).mean(axis=-1)  # (settings, runs)
+    rms[~np.isfinite(rms)] = np.inf  # diverged
+    per_run = rms.reshape(len(params), alphas.shape[1], runs)
+    with np.errstate(invalid="ignore"):
+        se = (
+            per_run.std(axis=2, ddof=1) / np.sqrt(runs)
+            if runs > 1
+            else 0 * per_run[..., 0]
+        )
+    return per_run.mean(axis=2), np.where(np.isfinite(se), se, np.inf)
+
+
+def figure_7_2_sweep(
+    ns=(1, 2, 4, 8, 16, 32, 64, 128, 256, 512),
+    alphas=(0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0),
+    runs: int = 100,
+    episodes: int = 10,
+    seed: int = 0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """S&B Figure 7.2 in one sweep: (mean, standard error) of the RMS error.
+
+    The experiment of :func:`rlnotes.nstep.figure_7_2` (rows ``ns``, columns
+    ``alphas``, the same walks for a seed, so the same means), computed with
+    :func:`n_step_sweep` for all (n, alpha) at once.
+    """
+    return _grid(n_step_sweep, ns, alphas, runs, episodes, seed)
+
+
+LAMBDAS = (0.0, 0.4, 0.8, 0.9, 0.95, 0.975, 0.99, 1.0)  # S&B Figures 12.3, 12.6
+ALPHAS = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0)
+
+
+def figure_12_3(
+    lams=LAMBDAS,
+    alphas=ALPHAS,
+    runs: int = 100,
+    episodes: int = 10,
+    seed: int = 0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """S&B Figure 12.3: the offline lambda-return algorithm on the 19-state walk.
+
+    (mean, standard error over runs) of the RMS error over the 19 states and the
+    first ``episodes`` episodes, for each lambda (rows) and alpha (columns);
+    ``alphas`` is one list or one list per lambda.
+    """
+    return _grid(lambda_return_runs, lams, alphas, runs, episodes, seed)
+
+
+def figure_12_6(
+    lams=LAMBDAS,
+    alphas=ALPHAS,
+    runs: int = 100,
+    episodes: int = 10,
+    seed: int = 0,
+    traces: str = "accumulating",
+) -> tuple[np.ndarray, np.ndarray]:
+    """S&B Figure 12.6: online TD(lambda) on the 19-state walk (``traces`` as in
+    :func:`td_lambda_runs`; the book's figure uses accumulating traces).
+
+    Result and arguments as :func:`figure_12_3`, on the same walks for a seed.
+    """
+    return _grid(td_lambda_runs, lams, alphas, runs, episodes, seed, traces=traces)
+
+
+def episode_traces(agent, env, seed: int | None = None, max_steps: int = 10_000):
+    """Run one episode of a SARSA(lambda)-style agent; return its traces at the end.
+
+    The traces ``E(s, a)`` are those the last update used (the last pair marked,
+    not yet decayed), as a dict state -> array over actions: the credit each
+    visited pair got for the final reward. The agent learns as usual and clears
+    its traces itself. Also returns the number of steps.
+    """
+    for name in ("E", "trace", "learn", "predict"):
+        if not hasattr(agent, name):
+            raise TypeError(f"agent must be a SarsaLambdaAgent; it has no {name!r}")
+    max_steps = _checks.positive_int("max_steps", max_steps, allow_zero=False)
+    s, _ = env.reset(seed=seed)
+    for step in range(1, max_steps + 1):
+        a = agent.predict(s)
+        s1, r, terminated, truncated, _ = env.step(a)
+        if terminated or truncated or step == max_steps:
+            E = {k: e.copy() for k, e in agent.E.items()}
+            row = E.setdefault(state_key(s), np.zeros(agent.n_actions))
+            row[a] = row[a] + 1.0 if agent.trace == "accumulating" else 1.0
+            agent.learn(s, a, float(r), s1, bool(terminated))
+            if not terminated:
+                agent.end_episode()
+            return E, step
+        agent.learn(s, a, float(r), s1, False)
+        s = s1
+    raise AssertionError("unreachable")
