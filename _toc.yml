@@ -17,4 +17,5 @@ chapters:
   - file: book/06_monte_carlo_and_td
   - file: book/07_td_control
   - file: book/08_assignment
+  - file: book/09_nstep_and_traces
   - file: book/references
