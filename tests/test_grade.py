@@ -220,3 +220,15 @@ def test_runs_as_a_module(tmp_path):
     )
     assert done.returncode == 1
     assert "FAIL  import" in done.stdout and "Traceback" not in done.stderr
+
+
+def test_a_module_can_be_graded_directly(tmp_path):
+    import types
+
+    module = types.ModuleType("notebook")
+    exec(compile(textwrap.dedent(CORRECT), "<notebook>", "exec"), module.__dict__)
+    report = grade.grade(module, agents=["QLearningAgent"], seeds=[0, 1])
+    assert report.passed, report.text()
+    assert report.text().startswith("rlnotes.grade: notebook on rlnotes/Assignment-v0")
+    with pytest.raises(TypeError, match="path to a .py file or a module"):
+        grade.grade(3)

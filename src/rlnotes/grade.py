@@ -36,6 +36,7 @@ import random
 import signal
 import sys
 import traceback
+import types
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from numbers import Integral
@@ -71,9 +72,9 @@ class Criterion:
 
 @dataclass
 class Report:
-    """All criteria of one graded file; ``passed`` if every criterion passed."""
+    """All criteria of one graded file or module; ``passed`` if all of them passed."""
 
-    path: str
+    name: str
     header: list[str] = field(default_factory=list)
     criteria: list[Criterion] = field(default_factory=list)
 
@@ -116,11 +117,11 @@ class TimeLimit(Exception):
     """A run took longer than the time limit."""
 
 
-def _error(err: BaseException, path: Path) -> str:
+def _error(err: BaseException, path: Path | None) -> str:
     """``TypeName: message``, with the line of the student's file it came from."""
     where = ""
     for frame in reversed(traceback.extract_tb(err.__traceback__)):
-        if Path(frame.filename).resolve() == path.resolve():
+        if path is not None and Path(frame.filename).resolve() == path.resolve():
             where = f" (line {frame.lineno}: {(frame.line or '').strip()})"
             break
     if isinstance(err, SyntaxError) and err.lineno is not None:
@@ -363,7 +364,7 @@ def _span(seeds: Sequence[int]) -> str:
 
 
 def grade(
-    path,
+    source,
     *,
     agents: Sequence[str] = AGENTS,
     seeds: Sequence[int] = range(5),
@@ -381,8 +382,9 @@ def grade(
 
     Parameters
     ----------
-    path : str or Path
-        The student's ``.py`` file.
+    source : str, Path or module
+        The student's ``.py`` file, or a module that holds the classes (in a
+        notebook: ``import __main__`` and pass ``__main__``).
     agents : sequence of str
         Class names to grade (default the template's ``SarsaAgent``,
         ``QLearningAgent``).
@@ -424,7 +426,18 @@ def grade(
         raise ValueError(f"tolerance must be >= 0, got {tolerance!r}")
     if isinstance(agents, str):
         raise TypeError("agents must be a sequence of class names, not a str")
-    path = Path(path)
+    if isinstance(source, types.ModuleType):
+        module, why = source, None
+        name = source.__name__
+        path = Path(source.__file__) if getattr(source, "__file__", None) else None
+    elif isinstance(source, str | Path):
+        path = Path(source)
+        name = path.name
+        module, why = load_module(path)
+    else:
+        raise TypeError(
+            f"source must be a path to a .py file or a module, got {source!r}"
+        )
     options = {
         "seeds": seeds,
         "episodes": episodes,
@@ -437,15 +450,14 @@ def grade(
         "pass_fraction": pass_fraction,
         "time_limit": time_limit,
     }
-    report = Report(str(path))
+    report = Report(name)
     report.header = [
-        f"rlnotes.grade: {path.name} on {ENV_ID}",
+        f"rlnotes.grade: {name} on {ENV_ID}",
         f"{len(seeds)} seeds ({_span(seeds)}), {episodes} training episodes of at "
         f"most {max_steps} steps, lr={lr:g}, discount={discount:g}",
         "",
     ]
-    module, why = load_module(path)
-    if not report.add("", "import", module is not None, why or f"{path.name} imports"):
+    if not report.add("", "import", module is not None, why or f"{name} imports"):
         return report
     for name in agents:
         cls = getattr(module, name, None)
