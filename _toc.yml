@@ -17,4 +17,7 @@ chapters:
   - file: book/06_monte_carlo_and_td
   - file: book/07_td_control
   - file: book/08_assignment
+  - file: book/notation
+  - file: book/glossary
+  - file: book/errata
   - file: book/references

@@ -105,11 +105,16 @@ def toc_docnames(toc_path: Path = ROOT / "_toc.yml") -> list[str]:
 
 
 def decks(root: Path = ROOT) -> list[Deck]:
-    """The chapters in ``_toc.yml`` that are notebooks, in book order."""
+    """The chapters in ``_toc.yml`` that are notebooks, in book order.
+
+    A chapter is a notebook with a two-digit file prefix (contract 1); an
+    unnumbered notebook page such as ``book/errata`` is an appendix with no deck.
+    """
     found = [
         Deck(root / f"{name}.ipynb", name)
         for name in toc_docnames(root / "_toc.yml")
         if (root / f"{name}.ipynb").is_file()
+        and numbering.PREFIX.match(Path(name).name)
     ]
     names = [deck.name for deck in found]
     clashes = sorted({name for name in names if names.count(name) > 1})

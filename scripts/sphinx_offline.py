@@ -160,6 +160,8 @@ def _page_context(app, pagename, templatename, context, doctree) -> None:
     context["body"] = _accessible(context["body"])
     if not str(app.env.doc2path(pagename)).endswith(".ipynb"):
         return
+    if chapter_number(pagename) is None:  # an unnumbered notebook has no deck
+        return
     name = posixpath.basename(pagename)
     deck = context["pathto"](f"{SLIDES_SUBDIR}/{name}.slides.html", 1)
     pdf = context["pathto"](f"{SLIDES_SUBDIR}/{name}.pdf", 1)
