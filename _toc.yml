@@ -18,4 +18,7 @@ chapters:
   - file: book/07_td_control
   - file: book/08_assignment
   - file: book/09_nstep_and_traces
+  - file: book/notation
+  - file: book/glossary
+  - file: book/errata
   - file: book/references
