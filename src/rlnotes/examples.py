@@ -313,7 +313,7 @@ WINDY_GRIDWORLD_WIND = (0, 0, 0, 1, 1, 1, 2, 2, 1, 0)
 
 
 def windy_gridworld(gamma: float = 1.0) -> GridMDP:
-    """Sutton & Barto's windy gridworld (Example 6.5, Figure 6.3 inset).
+    """Sutton & Barto's windy gridworld (Example 6.5).
 
     7 rows x 10 columns, start ``(3, 0)``, goal ``(3, 7)``; the wind of the column
     the agent leaves pushes it up ``(0, 0, 0, 1, 1, 1, 2, 2, 1, 0)`` cells (never
