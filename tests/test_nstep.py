@@ -148,36 +148,14 @@ def test_bad_arguments(walk5, call, error):
         call(walk5, pi)
 
 
-# --- the vectorised Figure 7.2 (rlnotes.nstep) ------------------------------------
+# --- Figure 7.2, vectorised (rlnotes.traces) ---------------------------------
 
 
-def replay(path):
-    """The actions (0 left, 1 right) of one recorded walk, until it ends."""
-    T = int(np.argmax((path == 0) | (path == 20)))
-    return [int(path[t + 1] > path[t]) for t in range(T)]
-
-
-@pytest.mark.parametrize("n", [1, 3, 16])
-def test_vectorised_n_step_equals_the_scalar_function(walk19, n):
-    from rlnotes import nstep
-
-    _, env, _ = walk19
-    rng = np.random.default_rng(11)
-    walks = [nstep.walk_episodes(4, 19, rng) for _ in range(3)]
-    H = nstep.n_step_td_runs(walks, n, 0.4, history=True)
-    for run in range(4):
-        actions = iter([a for w in walks for a in replay(w[run])])
-        scalar = td.n_step_td_prediction(
-            env, lambda s, rng, it=actions: next(it), n, 3, 0.4, 1.0, history=True
-        )
-        np.testing.assert_allclose(H[:, run], scalar, atol=1e-12)
-
-
-def test_figure_7_2_vectorised_shape():
-    from rlnotes import nstep
+def test_figure_7_2_intermediate_n_wins_at_scale():
+    from rlnotes import traces
 
     alphas = (0.2, 0.4, 0.8)
-    rms = nstep.figure_7_2(ns=(1, 4, 512), alphas=alphas, runs=40, seed=0)
+    rms, _ = traces.figure_7_2_sweep(ns=(1, 4, 512), alphas=alphas, runs=40, seed=0)
     assert rms.shape == (3, 3)
     one, four, mc = rms
     assert four[1] < one[1] - 0.05 and four[1] < mc[1] - 0.2  # alpha = 0.4

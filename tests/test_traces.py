@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import rlnotes as rl
-from rlnotes import examples, nstep, runs, td, traces
+from rlnotes import examples, runs, td, traces
 
 
 @pytest.fixture(scope="module")
@@ -18,7 +18,7 @@ def walk19():
 @pytest.fixture(scope="module")
 def walks():
     rng = np.random.default_rng(11)
-    return [nstep.walk_episodes(4, 19, rng) for _ in range(3)]
+    return [traces.walk_episodes(4, 19, rng) for _ in range(3)]
 
 
 def replay(path):
@@ -63,11 +63,28 @@ def test_n_step_sweep_equals_the_scalar_function(walk19, walks, n):
             np.testing.assert_allclose(H[g, run], scalar, atol=1e-12)
 
 
-def test_figure_7_2_sweep_equals_figure_7_2():
-    args = dict(ns=(1, 4, 32), alphas=(0.2, 0.6), runs=15, episodes=4, seed=3)
-    mean, se = traces.figure_7_2_sweep(**args)
-    np.testing.assert_allclose(mean, nstep.figure_7_2(**args), atol=1e-12)
-    assert se.shape == mean.shape and (se > 0).all() and (se < 0.1).all()
+def test_figure_7_2_sweep_equals_the_scalar_experiment(walk19):
+    """Figure 7.2's means, recomputed run by run with td.n_step_td_prediction."""
+    ns, alphas, n_runs, episodes, seed = (1, 4, 32), (0.2, 0.6), 3, 4, 3
+    mean, se = traces.figure_7_2_sweep(
+        ns=ns, alphas=alphas, runs=n_runs, episodes=episodes, seed=seed
+    )
+    rng = np.random.default_rng(seed)
+    walks = [traces.walk_episodes(n_runs, 19, rng) for _ in range(episodes)]
+    expected = np.empty((len(ns), len(alphas)))
+    for i, n in enumerate(ns):
+        for j, alpha in enumerate(alphas):
+            rms = []
+            for run in range(n_runs):
+                pi = scripted(walks, run)
+                H = td.n_step_td_prediction(
+                    walk19, pi, n, episodes, alpha, 1.0, history=True
+                )
+                error = H[:, 1:20] - traces.TRUE_19
+                rms.append(np.sqrt((error**2).mean(axis=1)).mean())
+            expected[i, j] = np.mean(rms)
+    np.testing.assert_allclose(mean, expected, atol=1e-12)
+    assert se.shape == mean.shape and (se > 0).all() and (se < 0.2).all()
 
 
 @pytest.mark.parametrize("kind", ["accumulating", "replacing"])
@@ -139,7 +156,7 @@ def test_lambda_figures_match_the_book():
 
 
 def test_sweep_arguments():
-    data = traces.concatenate([nstep.walk_episodes(2, 19, 0)])
+    data = traces.concatenate([traces.walk_episodes(2, 19, 0)])
     with pytest.raises(ValueError, match="n must be"):
         traces.n_step_sweep(data, 0, 0.1)
     with pytest.raises(ValueError, match="lam must be"):

@@ -202,6 +202,26 @@ def mc_prediction(
     return out
 
 
+def _improve(episodes, total, N, pi, out, mark) -> np.ndarray:
+    """Add a batch of episodes to the return sums ``total`` and counts ``N`` (in
+    place), and return the policy greedy in the new means (ties keep ``pi``'s
+    action); at a checkpoint ``mark``, record ``(Q, pi, N)`` in ``out``."""
+    ep, s, a, reward = episodes
+    total += np.bincount(2 * s + a, reward[ep], minlength=400)
+    N += np.bincount(2 * s + a, minlength=400)
+    Q = np.divide(total, N, out=np.zeros(400), where=N > 0).reshape(200, 2)
+    pi = np.where(
+        Q[:, HIT] > Q[:, STICK], HIT, np.where(Q[:, HIT] < Q[:, STICK], STICK, pi)
+    )
+    if mark is not None:
+        out[mark] = (
+            Q.reshape(SHAPE + (2,)),
+            pi.reshape(SHAPE).copy(),
+            N.reshape(SHAPE + (2,)),
+        )
+    return pi
+
+
 def mc_es(
     episodes: int, seed: int | None = None, pi0=None, batch: int = 1000, checkpoints=()
 ) -> dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -224,19 +244,7 @@ def mc_es(
     total, N, out = np.zeros(400), np.zeros(400), {}
     for size, mark in _chunks(marks, batch):
         starts = rng.integers((0, 12, 1, 0), (2, 22, 11, 2), (size, 4))
-        ep, s, a, reward = _simulate(rng, pi, size, starts)
-        total += np.bincount(2 * s + a, reward[ep], minlength=400)
-        N += np.bincount(2 * s + a, minlength=400)
-        Q = np.divide(total, N, out=np.zeros(400), where=N > 0).reshape(200, 2)
-        pi = np.where(
-            Q[:, HIT] > Q[:, STICK], HIT, np.where(Q[:, HIT] < Q[:, STICK], STICK, pi)
-        )
-        if mark is not None:
-            out[mark] = (
-                Q.reshape(SHAPE + (2,)),
-                pi.reshape(SHAPE).copy(),
-                N.reshape(SHAPE + (2,)),
-            )
+        pi = _improve(_simulate(rng, pi, size, starts), total, N, pi, out, mark)
     return out
 
 
@@ -271,20 +279,9 @@ def mc_control(
     for size, mark in _chunks(marks, batch):
         k = np.arange(done + 1, done + size + 1)
         eps = 1.0 / k if glie else np.full(size, epsilon)
-        ep, s, a, reward = _simulate(rng, pi, size, epsilon=eps)
+        batch_ = _simulate(rng, pi, size, epsilon=eps)
         done += size
-        total += np.bincount(2 * s + a, reward[ep], minlength=400)
-        N += np.bincount(2 * s + a, minlength=400)
-        Q = np.divide(total, N, out=np.zeros(400), where=N > 0).reshape(200, 2)
-        pi = np.where(
-            Q[:, HIT] > Q[:, STICK], HIT, np.where(Q[:, HIT] < Q[:, STICK], STICK, pi)
-        )
-        if mark is not None:
-            out[mark] = (
-                Q.reshape(SHAPE + (2,)),
-                pi.reshape(SHAPE).copy(),
-                N.reshape(SHAPE + (2,)),
-            )
+        pi = _improve(batch_, total, N, pi, out, mark)
     return out
 
 

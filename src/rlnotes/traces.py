@@ -22,7 +22,6 @@ import numpy as np
 
 from . import _checks
 from .agents import state_key
-from .nstep import walk_episodes
 
 __all__ = [
     "Concatenated",
@@ -33,10 +32,31 @@ __all__ = [
     "figure_7_2_sweep",
     "lambda_return_runs",
     "n_step_sweep",
+    "walk_episodes",
     "td_lambda_runs",
 ]
 
 TRUE_19 = np.arange(1, 20) / 10 - 1  # S&B Example 7.1: v(i) = i / 10 - 1
+
+
+def walk_episodes(runs: int, n_states: int = 19, seed=None) -> np.ndarray:
+    """One episode of the random walk per run, as a (runs, T_max + 1) array.
+
+    States ``0 .. n_states + 1`` as :func:`rlnotes.examples.random_walk_chain`,
+    starting in the middle; each step goes left or right with probability 1/2.
+    After an episode has ended its row repeats the terminal state.
+    """
+    runs = _checks.positive_int("runs", runs, allow_zero=False)
+    n = _checks.positive_int("n_states", n_states, allow_zero=False)
+    rng = np.random.default_rng(seed)
+    s = np.full(runs, (n + 1) // 2)
+    path = [s.copy()]
+    while True:
+        live = (s > 0) & (s < n + 1)
+        if not live.any():
+            return np.array(path).T
+        s = s + np.where(live, 2 * rng.integers(2, size=runs) - 1, 0)
+        path.append(s.copy())
 
 
 @dataclass(frozen=True)
@@ -68,7 +88,7 @@ class Concatenated:
 def concatenate(
     walks: list[np.ndarray], left_reward: float = -1.0, right_reward: float = 1.0
 ) -> Concatenated:
-    """Concatenate the episodes of :func:`rlnotes.nstep.walk_episodes`, run by run.
+    """Concatenate the episodes of :func:`walk_episodes`, run by run.
 
     ``walks[i]`` is episode ``i`` of every run, a (runs, L + 1) array of states
     ``0 .. n + 1``; entering ``0`` pays ``left_reward``, entering ``n + 1``
@@ -289,8 +309,9 @@ def figure_7_2_sweep(
 ) -> tuple[np.ndarray, np.ndarray]:
     """S&B Figure 7.2 in one sweep: (mean, standard error) of the RMS error.
 
-    The experiment of :func:`rlnotes.nstep.figure_7_2` (rows ``ns``, columns
-    ``alphas``, the same walks for a seed, so the same means), computed with
+    RMS error over the 19 states and the first ``episodes`` episodes, averaged
+    over ``runs``, for each ``n`` (rows) and ``alpha`` (columns); every setting sees
+    the same walks (sampled from ``seed``), from ``V = 0``. Computed with
     :func:`n_step_sweep` for all (n, alpha) at once.
     """
     return _grid(n_step_sweep, ns, alphas, runs, episodes, seed)
