@@ -15,7 +15,10 @@ Checked for every notebook:
   nothing on purpose (imports, definitions). Otherwise a notebook saved without
   its outputs (``nbstripout --keep-count``) would pass nbval, which then has
   nothing to compare. A ``no-output`` cell that does have outputs is reported
-  too (the tag is stale).
+  too (the tag is stale);
+* a figure cell (``metadata.mystnb.figure``) has a ``name``, a ``caption`` and
+  its alt text where myst-nb reads it, ``metadata.mystnb.image.alt``: an alt
+  text anywhere else is silently ignored and the page shows the file name.
 
 ``--fix`` rewrites the kernelspec, drops timing metadata and merges split
 streams; it is run by
@@ -69,6 +72,28 @@ def problems(nb: nbformat.NotebookNode) -> list[str]:
                 found.append(
                     f"{name} is tagged {NO_OUTPUT_TAG!r} but has outputs: drop the tag"
                 )
+            found += _figure_problems(name, cell.get("metadata", {}))
+    return found
+
+
+def _figure_problems(name: str, metadata) -> list[str]:
+    """Contract 2: a figure's name, caption and alt text, where myst-nb reads them."""
+    mystnb = metadata.get("mystnb", {})
+    if "figure" not in mystnb:
+        return []
+    figure = mystnb["figure"]
+    found = [
+        f"{name}: figure metadata has no {key!r}"
+        for key in ("name", "caption")
+        if not str(figure.get(key, "")).strip()
+    ]
+    if not str(mystnb.get("image", {}).get("alt", "")).strip():
+        where = (
+            " (it is under metadata.image, move it into mystnb)"
+            if ("image" in metadata)
+            else ""
+        )
+        found.append(f"{name}: figure has no alt text in mystnb.image.alt{where}")
     return found
 
 

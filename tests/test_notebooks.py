@@ -108,3 +108,22 @@ def test_execute_writes_atomically(tmp_path, monkeypatch):
     execute.write_atomically(nb, path)
     assert len(nbformat.read(path, as_version=4).cells) == 1
     assert [p.name for p in tmp_path.iterdir()] == ["nb.ipynb"]
+
+
+def test_nbcheck_refuses_a_figure_whose_alt_text_myst_nb_would_not_read():
+    nb = nbformat.v4.new_notebook(metadata={"kernelspec": nbcheck.KERNELSPEC})
+    cell = nbformat.v4.new_code_cell("plt.show()", execution_count=1)
+    cell.outputs = [nbformat.v4.new_output("display_data", {"text/plain": "fig"})]
+    cell.metadata = {
+        "mystnb": {"figure": {"name": "fig-99-x", "caption": "A figure."}},
+        "image": {"alt": "misplaced: myst-nb reads mystnb.image.alt"},
+    }
+    nb.cells = [cell]
+    (found,) = nbcheck.problems(nb)
+    assert "no alt text in mystnb.image.alt" in found and "move it" in found
+    cell.metadata["mystnb"]["image"] = cell.metadata.pop("image")
+    assert not nbcheck.problems(nb)
+    del cell.metadata["mystnb"]["figure"]["caption"]
+    assert nbcheck.problems(nb) == [
+        f"cell 0 (id {cell.id}): figure metadata has no 'caption'"
+    ]

@@ -48,7 +48,7 @@ TOLERANCE = 1  # px
 #: Figures without ``mystnb`` metadata (contract 2) are counted and printed;
 #: True makes every figure without a numbered caption and a real alt text fail.
 #: Figures WITH metadata must always render numbered, captioned and with alt.
-STRICT_FIGURES = False
+STRICT_FIGURES = True
 #: Display equations wider than the column at 1366 px scroll inside their box
 #: (never clipped, never under their number). True fails any that needs to
 #: scroll at 1366 px (the chapters break long ones with aligned/split).
