@@ -52,7 +52,7 @@ STRICT_FIGURES = True
 #: Display equations wider than the column at 1366 px scroll inside their box
 #: (never clipped, never under their number). True fails any that needs to
 #: scroll at 1366 px (the chapters break long ones with aligned/split).
-STRICT_EQUATION_FIT = False
+STRICT_EQUATION_FIT = True
 
 CONFIG = yaml.safe_load((ROOT / "_config.yml").read_text(encoding="utf-8"))
 REPOSITORY = CONFIG["repository"]["url"].rstrip("/")
