@@ -88,7 +88,13 @@ sphinx:
     # would be an empty page.
     html_use_index: false
     bibtex_reference_style: author_year
-    # One place for the book's LaTeX macros (used by notebooks and pages).
+    # One place for the book's LaTeX macros, one per symbol, used by every
+    # notebook and page and (through scripts/slides.py) by the decks. Each
+    # expands to exactly what the chapters wrote before, so nothing renders
+    # differently. `scripts/macros.py --check` (run by `make lint` through
+    # scripts/nbcheck.py) flags a spelled-out form; `--fix` rewrites it.
+    # book/notation.md lists them (tests/test_macros.py keeps it in step).
+    # \P and \S redefine TeX's pilcrow and section sign (never used in math).
     mathjax3_config:
       tex:
         macros:
@@ -97,5 +103,12 @@ sphinx:
           R: "\\mathcal{R}"
           S: "\\mathcal{S}"
           A: "\\mathcal{A}"
+          Pcal: "\\mathcal{P}"
+          Vpi: "V_\\pi"
+          Qpi: "Q_\\pi"
+          Vstar: "V_*"
+          Qstar: "Q_*"
+          pistar: "\\pi_*"
+          supnorm: ["\\lVert #1 \\rVert_\\infty", 1]
           argmax: "\\operatorname*{arg\\,max}"
           argmin: "\\operatorname*{arg\\,min}"

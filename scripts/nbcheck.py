@@ -20,6 +20,11 @@ Checked for every notebook:
   its alt text where myst-nb reads it, ``metadata.mystnb.image.alt``: an alt
   text anywhere else is silently ignored and the page shows the file name.
 
+Checked for every notebook and markdown page (``.md``) given: each symbol that
+has a MathJax macro in ``_config.yml`` is written with it (``\\E``, not
+``\\mathbb{E}``), as ``scripts/macros.py --check`` reports; ``scripts/macros.py
+--fix`` rewrites them (``--fix`` here does not).
+
 ``--fix`` rewrites the kernelspec, drops timing metadata and merges split
 streams; it is run by
 ``make execute`` right after the notebooks are re-executed.
@@ -31,6 +36,7 @@ import argparse
 import sys
 from pathlib import Path
 
+import macros
 import nbformat
 
 NO_OUTPUT_TAG = "no-output"
@@ -134,12 +140,16 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     status = 0
     for path in args.notebooks:
-        nb = nbformat.read(path, as_version=4)
-        if args.fix:
-            fix(nb)
-            nbformat.write(nb, path)
-        for problem in problems(nb):
-            print(f"{path}: {problem}")
+        if path.suffix == ".ipynb":
+            nb = nbformat.read(path, as_version=4)
+            if args.fix:
+                fix(nb)
+                nbformat.write(nb, path)
+            for problem in problems(nb):
+                print(f"{path}: {problem}")
+                status = 1
+        for finding in macros.process(path):
+            print(finding)
             status = 1
     return status
 
