@@ -1,5 +1,7 @@
 """Batch updating (rlnotes.batch): S&B Example 6.4 and Figure 6.2."""
 
+from itertools import pairwise
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -87,8 +89,32 @@ def test_unvisited_states_keep_v0():
     assert batch.sample_means(episodes, 4, V0=0.5).tolist() == [1.0, 0.5, 0.0, 0.5]
 
 
-def test_figure_6_2_batch_td_beats_batch_mc():
-    curves = batch.figure_6_2(runs=20, episodes=60, seed=0)
+def test_random_walk_batches_curves_are_the_exact_limits_episode_by_episode():
+    """Figure 6.2's curves: after each episode, the RMS errors of the exact batch
+    limits (certainty_equivalence, sample_means) on that run's batch so far."""
+    runs, n_episodes = 3, 15
+    out = batch.random_walk_batches(runs=runs, episodes=n_episodes, seed=5)
+    true = np.arange(1, 6) / 6
+    expected = {"TD": np.zeros(n_episodes), "MC": np.zeros(n_episodes)}
+    for walks in out["walks"]:
+        episodes = [
+            [step(s, float(s1 == 6), s1, s1 in (0, 6)) for s, s1 in pairwise(w)]
+            for w in walks
+        ]
+        for i in range(n_episodes):
+            so_far = episodes[: i + 1]
+            for name, limit in (
+                ("TD", batch.certainty_equivalence),
+                ("MC", batch.sample_means),
+            ):
+                V = limit(so_far, 7, V0=0.5)[1:6]
+                expected[name][i] += np.sqrt(np.mean((V - true) ** 2)) / runs
+    for name in ("TD", "MC"):
+        np.testing.assert_allclose(out[name], expected[name], atol=1e-12)
+
+
+def test_random_walk_batches_batch_td_beats_batch_mc():
+    curves = batch.random_walk_batches(runs=20, episodes=60, seed=0)
     td, mc = curves["TD"], curves["MC"]
     assert td.shape == mc.shape == (60,)
     # S&B Figure 6.2: batch TD below batch MC after the first few episodes

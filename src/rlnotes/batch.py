@@ -27,7 +27,6 @@ __all__ = [
     "batch_mc",
     "batch_td0",
     "certainty_equivalence",
-    "figure_6_2",
     "random_walk_batches",
     "sample_means",
 ]
@@ -67,6 +66,17 @@ def _initial(V0, n_states: int) -> np.ndarray:
     if np.ndim(V0) == 0:
         return np.full(n_states, float(_checks.real_array("V0", V0)))
     return _checks.real_array("V0", V0, (n_states,)).copy()
+
+
+def _setup(episodes, n_states, alpha, gamma, V0):
+    """What batch TD(0) and batch MC both start from: the checked batch and
+    parameters, and ``V0`` with the terminal states entered set to 0."""
+    s, r, s1, done, lengths, n = _transitions(episodes, n_states)
+    alpha = _checks.unit_interval("alpha", alpha, open_low=True)
+    gamma = _checks.gamma_value(gamma)
+    V = _initial(V0, n)
+    V[s1[done]] = 0.0
+    return (s, r, s1, done, lengths, n), alpha, gamma, V
 
 
 def _iterate(increment, V, theta, alpha) -> np.ndarray:
@@ -119,11 +129,9 @@ def batch_td0(
     :func:`certainty_equivalence`. S&B use ``alpha = 0.001``; the sweeps converge
     when ``alpha`` times the visits of every state is below 1.
     """
-    s, r, s1, done, _, n = _transitions(episodes, n_states)
-    alpha = _checks.unit_interval("alpha", alpha, open_low=True)
-    gamma = _checks.gamma_value(gamma)
-    V = _initial(V0, n)
-    V[s1[done]] = 0.0
+    (s, r, s1, done, _, n), alpha, gamma, V = _setup(
+        episodes, n_states, alpha, gamma, V0
+    )
     live = (~done).astype(float)
 
     def increment(V):
@@ -148,11 +156,9 @@ def batch_mc(
     truncated episodes have no returns and are left out. The limit is
     :func:`sample_means`.
     """
-    s, r, s1, done, lengths, n = _transitions(episodes, n_states)
-    alpha = _checks.unit_interval("alpha", alpha, open_low=True)
-    gamma = _checks.gamma_value(gamma)
-    V = _initial(V0, n)
-    V[s1[done]] = 0.0
+    (s, r, _, done, lengths, n), alpha, gamma, V = _setup(
+        episodes, n_states, alpha, gamma, V0
+    )
     states, G = _mc_targets(s, r, done, lengths, gamma, first_visit)
 
     def increment(V):
@@ -237,69 +243,23 @@ def certainty_equivalence(
     return _ce(_counts(*arrays, n, gamma), gamma, _initial(V0, n))
 
 
-def figure_6_2(
+def random_walk_batches(
     runs: int = 100, episodes: int = 100, seed: int = 0
 ) -> dict[str, np.ndarray]:
     """S&B Figure 6.2: RMS error of batch TD(0) and batch MC on the random walk.
 
     For each run, episodes of the uniform random policy on Example 6.2's walk
-    (:func:`rlnotes.examples.random_walk`) are added to the batch one at a time,
-    and after each the two batch estimates are computed at their limits, exactly
-    (:func:`certainty_equivalence`, every-visit :func:`sample_means`), from
-    ``V0 = 0.5``. Returns ``{"TD": rms, "MC": rms}``, arrays of length
-    ``episodes``: the RMS error over A..E averaged over runs. Run ``k`` samples
-    with seed ``seed + k``.
-    """
-    from . import envs, examples
-    from .loop import rollout
-
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
-    mdp = examples.random_walk()
-    env = envs.MDPEnv(mdp, start="C")
-    V_true = mdp.mrp(np.full((7, 2), 0.5)).values()
-    inner = slice(1, 6)
-    V0 = np.full(7, 0.5)
-    error = {"TD": np.zeros(episodes), "MC": np.zeros(episodes)}
-    for k in range(runs):
-        rng = np.random.default_rng(seed + k)
-
-        def coin(s, rng=rng):  # the uniform random policy
-            return int(rng.integers(2))
-
-        total = None
-        for i in range(episodes):
-            first = seed + k if i == 0 else None
-            episode = list(rollout(env, coin, seed=first))
-            *arrays, n = _transitions([episode], 7)
-            stats = _counts(*arrays, n, 1.0)  # the batch's statistics add up
-            if total is None:
-                total = stats
-            else:
-                total = {key: total[key] + stats[key] for key in total}
-                total["seen"] = total["seen"].astype(bool)
-                total["ended"] = total["ended"].astype(bool)
-            for name, V in (("TD", _ce(total, 1.0, V0)), ("MC", _means(total, V0))):
-                error[name][i] += np.sqrt(np.mean((V - V_true)[inner] ** 2))
-    return {name: e / runs for name, e in error.items()}
-
-
-def random_walk_batches(
-    runs: int = 100, episodes: int = 100, seed: int = 0
-) -> dict[str, np.ndarray]:
-    """S&B Figure 6.2's experiment, vectorised over runs: the batch limits exactly.
-
-    The same experiment as :func:`figure_6_2` (Example 6.2's walk, uniform random
-    policy, episodes added to each run's batch one at a time, ``V0 = 0.5``), with
-    the ``runs`` walks simulated side by side by numpy from one generator
-    ``default_rng(seed)`` and the batch statistics kept as count arrays: after each
-    episode the certainty-equivalence values (batch TD(0)'s limit) come from one
-    stacked 5 x 5 solve, the every-visit sample means (batch MC's limit) from a
-    division. Returns ``{"TD": rms, "MC": rms}`` (RMS error over A..E averaged over
-    runs, one per episode), ``"V_TD"``, ``"V_MC"`` (runs, 7) after the last
-    episode, and ``"walks"``: for each run, its episodes as state sequences (0 = L,
-    6 = R), so that the numbers can be checked against :func:`certainty_equivalence`
-    and :func:`sample_means`.
+    (:func:`rlnotes.examples.random_walk`, from C) are added to the batch one at a
+    time, and after each the two batch estimates are computed at their limits,
+    exactly, from ``V0 = 0.5``. The ``runs`` walks are simulated side by side by
+    numpy from one generator ``default_rng(seed)`` and the batch statistics kept
+    as count arrays: after each episode the certainty-equivalence values (batch
+    TD(0)'s limit) come from one stacked 5 x 5 solve, the every-visit sample means
+    (batch MC's limit) from a division. Returns ``{"TD": rms, "MC": rms}`` (RMS
+    error over A..E averaged over runs, one per episode), ``"V_TD"``, ``"V_MC"``
+    (runs, 7) after the last episode, and ``"walks"``: for each run, its episodes
+    as state sequences (0 = L, 6 = R), so that the numbers can be checked against
+    :func:`certainty_equivalence` and :func:`sample_means`.
     """
     runs = _checks.positive_int("runs", runs, allow_zero=False)
     episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
