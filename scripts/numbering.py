@@ -79,14 +79,19 @@ class Target:
         return f"{self.kind} {self.number}"
 
 
-def chapter_number(path: str | Path) -> int:
-    """The chapter of a notebook: its two-digit file-name prefix ("05_x" -> 5)."""
+def chapter_number(path: str | Path) -> int | None:
+    """Chapter number of a notebook or page by contract 1: its two-digit prefix.
+
+    ``book/05_dynamic_programming.ipynb`` (or the docname
+    ``book/05_dynamic_programming``) is chapter 5, ``00_introduction`` chapter 0;
+    a page without the prefix (index, references, errata) has none: ``None``.
+    The one definition, used by the decks, the numbering and the book's Sphinx
+    extension (scripts/sphinx_offline.py).
+    """
+    if not isinstance(path, str | Path):
+        raise TypeError(f"path must be a str or Path, not {type(path).__name__}")
     match = PREFIX.match(Path(path).name)
-    if not match:
-        raise ValueError(
-            f"{Path(path).name!r} has no two-digit chapter prefix such as '05_'"
-        )
-    return int(match.group("n"))
+    return int(match.group("n")) if match else None
 
 
 def number(chapter: int, k: int) -> str:
@@ -173,8 +178,13 @@ def notebook_targets(path: str | Path) -> list[Target]:
     """:func:`chapter_targets` of the notebook at ``path``."""
     import nbformat
 
+    chapter = chapter_number(path)
+    if chapter is None:
+        raise ValueError(
+            f"{Path(path).name!r} has no two-digit chapter prefix such as '05_'"
+        )
     nb = nbformat.read(Path(path), as_version=4)
-    return chapter_targets(nb.cells, chapter_number(path))
+    return chapter_targets(nb.cells, chapter)
 
 
 def label_map(targets: list[Target]) -> dict[str, Target]:

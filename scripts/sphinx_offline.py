@@ -20,7 +20,6 @@ from __future__ import annotations
 import html
 import json
 import posixpath
-import re
 import sys
 from pathlib import Path
 
@@ -32,6 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import notebooks_zip  # noqa: E402
 import web_assets  # noqa: E402
+from numbering import chapter_number  # noqa: E402  (contract 1, one definition)
 
 SLIDES_SUBDIR = "slides"
 HERE = Path(__file__).resolve().parent
@@ -41,19 +41,6 @@ ASSETS = HERE / "book_assets"
 TEMPLATES = HERE / "book_templates"
 #: Text of every page for the search previews, written next to the search page.
 SEARCH_TEXT_JS = "rlnotes-search-text.js"
-_CHAPTER_FILE = re.compile(r"(\d{2})_")
-
-
-def chapter_number(docname: str) -> int | None:
-    """Chapter number of a page by contract 1: its file's two-digit prefix.
-
-    ``book/05_dynamic_programming`` is chapter 5, ``book/00_introduction``
-    chapter 0; a page without the prefix (index, references) has none.
-    """
-    if not isinstance(docname, str):
-        raise TypeError(f"docname must be a str, not {type(docname).__name__}")
-    match = _CHAPTER_FILE.match(posixpath.basename(docname))
-    return int(match.group(1)) if match else None
 
 
 def _renumber(number, chapters: dict[int, int | None]):

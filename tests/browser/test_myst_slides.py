@@ -50,8 +50,13 @@ def chapter_cells():
 def test_chapter_number_is_the_file_prefix():
     assert numbering.chapter_number("book/05_dynamic_programming.ipynb") == 5
     assert numbering.chapter_number("00_introduction.ipynb") == 0
+    assert numbering.chapter_number("book/05_dynamic_programming") == 5  # docname
+    assert numbering.chapter_number(ROOT / "book" / "errata.ipynb") is None
+    assert numbering.chapter_number("book/index.md") is None
+    with pytest.raises(TypeError, match="str or Path"):
+        numbering.chapter_number(5)
     with pytest.raises(ValueError, match="two-digit chapter prefix"):
-        numbering.chapter_number("book/index.md")
+        numbering.notebook_targets("book/errata.ipynb")
 
 
 def test_one_counter_per_kind_in_document_order():
