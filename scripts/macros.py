@@ -46,6 +46,11 @@ _ARGUMENT_COMMANDS = (
 _GUARD = re.compile(r"(?:[_^]|\\(?:" + "|".join(_ARGUMENT_COMMANDS) + r"))\s*$")
 
 
+def _guarded(math: str, start: int) -> bool:
+    """True if the text before ``start`` ends in ``_``, ``^`` or such a command."""
+    return _GUARD.search(math, max(0, start - 24), start) is not None
+
+
 _SUB = r"(?:{tok}|\{{\s*{tok}\s*\}})"
 _NOT_LETTER = r"(?![A-Za-z])"
 
@@ -245,14 +250,14 @@ def _matches(math: str) -> list[tuple[int, int, str, str]]:
         if end is None:
             continue
         arg = math[m.end() : end.start()]
-        guarded = _GUARD.search(math[: m.start()])
+        guarded = _guarded(math, m.start())
         if _SUPNORM.search(arg) or not _balanced(arg) or guarded:
             continue
         found.append((m.start(), end.end(), "supnorm", f"\\supnorm{{{arg.strip()}}}"))
     for name, pattern in _COMPILED:
         for m in pattern.finditer(math):
             s, e = m.span()
-            if _GUARD.search(math[:s]) or _in_control_word(math, s):
+            if _guarded(math, s) or _in_control_word(math, s):
                 continue
             found.append((s, e, name, "\\" + name))
     found.sort(key=lambda f: (f[0], -(f[1] - f[0])))
