@@ -14,7 +14,8 @@ import myst_slides
 import nbformat
 import numbering
 import pytest
-from conftest import HTML, SCREENSHOTS
+import slides
+from conftest import HTML, SCREENSHOTS, TIMEOUT_MS, VIEWPORT
 from deck_fixtures import (  # noqa: F401 (deck_visit, file_visit are fixtures)
     DECKS,
     MIN_BODY,
@@ -25,8 +26,28 @@ from deck_fixtures import (  # noqa: F401 (deck_visit, file_visit are fixtures)
     report_missing_figure_text,
 )
 
+import browser
+
 CHAPTER_5 = [next((d for d in DECKS if d.chapter == 5), DECKS[0])]
 CHAPTER_4 = [next((d for d in DECKS if d.chapter == 4), DECKS[0])]
+#: The deck the load-time cut once made 101 slides of on one load, 102 on another.
+CHAPTER_6 = [next((d for d in DECKS if d.chapter == 6), DECKS[-1])]
+IDS_6 = [deck.name for deck in CHAPTER_6]  # the ids deck_visit gives it
+#: How the deck is cut: per slide, a hash of its text (notes and print-only
+#: parts left out) and the heights given to its figures.
+SLIDE_CUT_JS = """() => Reveal.getSlides().map((slide) => {
+  const copy = slide.cloneNode(true);
+  copy.querySelectorAll("aside.notes, .slide-number-pdf, .speaker-notes-pdf")
+    .forEach((el) => el.remove());
+  const text = copy.textContent.replace(/\\s+/g, " ").trim() + "|" +
+    Array.from(slide.querySelectorAll(".jp-OutputArea-output img"))
+      .map((img) => img.style.height).join(",");
+  let h = 0x811c9dc5;  // FNV-1a, 32 bit
+  for (let i = 0; i < text.length; i++) {
+    h = Math.imul(h ^ text.charCodeAt(i), 0x01000193) >>> 0;
+  }
+  return h.toString(16).padStart(8, "0") + " " + text.slice(0, 60);
+})"""
 #: A diagram of rlnotes.plotting on a deck 04 slide: the agent-environment loop.
 DIAGRAM = "fig-04-agent-environment"
 
@@ -260,12 +281,6 @@ def _handouts(visit):
         yield pdf, data, _pdf_pages_and_title(data), pages
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="known flake (issue 7 follow-up): the load-time splitter (rlnotes_fit.js) "
-    "can cut a deck into one slide more or fewer from one load to the next (deck 06: "
-    "101 vs 102 slides), so the printed PDF and a later load may differ by one",
-)
 def test_pdf_handout_page_counts(deck_visit):  # noqa: F811
     for pdf, _, (count, _), pages in _handouts(deck_visit):
         assert count == pages, f"{pdf}: {count} pages, expected {pages}"
@@ -278,6 +293,40 @@ def test_pdf_handouts(deck_visit):  # noqa: F811
         boxes = re.findall(rb"/MediaBox\s*\[\s*0\s+0\s+([\d.]+)\s+([\d.]+)\s*\]", data)
         ratios = {round(float(w) / float(h), 2) for w, h in boxes}
         assert ratios == {round(1280 / 720, 2)}, f"page width/height ratios {ratios}"
+
+
+def slide_cut(chromium, server, deck, query: str) -> list[str]:
+    """Open ``deck`` (http, network cut off) with ``query``; how it is cut."""
+    context = chromium.new_context(viewport=VIEWPORT)
+    context.set_default_timeout(TIMEOUT_MS)
+    browser.block_network(context)
+    try:
+        page = context.new_page()
+        page.add_init_script(slides.PDF_READY_SCRIPT)
+        page.goto(server + deck.deck + query)
+        ready = "window.rlnotesPdfReady === true" if "print-pdf" in query else None
+        page.wait_for_function(ready or "window.Reveal && Reveal.isReady()")
+        return page.evaluate(SLIDE_CUT_JS)
+    finally:
+        context.close()
+
+
+@pytest.mark.parametrize("deck_visit", CHAPTER_6, indirect=True, ids=IDS_6)
+def test_deck_is_cut_the_same_on_every_load(deck_visit, chromium, server):  # noqa: F811
+    """The load-time cut is a function of the content (issue 7).
+
+    The deck measured by the other tests, and the same deck loaded again in
+    the ?print-pdf view the handouts are printed from: same slides, same text
+    on each, same figure sizes.
+    """
+    deck = deck_visit.deck
+    shown = deck_visit.page.evaluate(SLIDE_CUT_JS)
+    assert len(shown) == deck_visit.survey["total"]
+    printed = slide_cut(chromium, server, deck, "?print-pdf")
+    assert len(printed) == len(shown), f"{deck.name}: printed and shown slide counts"
+    pairs = enumerate(zip(shown, printed, strict=True), start=1)
+    differ = [(n, a, b) for n, (a, b) in pairs if a != b]
+    assert not differ, f"{deck.name}: slides cut differently when printed: {differ[:3]}"
 
 
 @pytest.mark.parametrize("deck_visit", CHAPTER_5, indirect=True, ids=["05"])

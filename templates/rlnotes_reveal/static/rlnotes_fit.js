@@ -10,6 +10,39 @@
 // unless they have a slide of their own). Each part carries the slide's
 // speaker notes (the later ones marked as continued). Layout is measured
 // unscaled, with every slide shown in turn.
+//
+// The cut is a function of the content only, the same on every load, over
+// http or file:// and in the ?print-pdf view (so a handout has the slides
+// the lecturer shows): it runs once everything that sizes the layout is in
+// (rlnotesSettle: the page loaded, every web font loaded, every image
+// decoded), in the slide's own 1280 px coordinates whatever the window, and
+// compares whole pixels.
+
+// Every font face the page declares, loaded (not only those some layout has
+// asked for so far: headings and captions are in the theme's Source Sans
+// Pro, and a slide measured while its face is still loading would be cut
+// with the fallback font's metrics).
+function rlnotesFontsLoaded() {
+  var faces = [];
+  document.fonts.forEach(function (face) {
+    faces.push(face.load().catch(function () { return null; }));
+  });
+  return Promise.all(faces).then(function () { return document.fonts.ready; });
+}
+
+// Resolves when the page has loaded, its fonts are loaded and every image
+// on the slides is decoded (its intrinsic size known).
+function rlnotesSettle() {
+  var loaded = document.readyState === "complete" ? Promise.resolve() :
+    new Promise(function (resolve) { window.addEventListener("load", resolve, { once: true }); });
+  return loaded.then(rlnotesFontsLoaded).then(function () {
+    var images = document.querySelectorAll(".reveal .slides img");
+    return Promise.all(Array.prototype.map.call(images, function (img) {
+      return img.decode ? img.decode().catch(function () { return null; }) : null;
+    }));
+  });
+}
+
 function rlnotesFit(width, height) {
   var BOTTOM = 60;            // controls, slide number and deck links
   var LIMIT = height - BOTTOM;
@@ -26,11 +59,13 @@ function rlnotesFit(width, height) {
   var splits = 0;
   var unfit = [];  // why a slide could not be made to fit (read by the tests)
 
+  // Offsets from the slide's top in whole CSS px (tops rounded down,
+  // bottoms up), so that sub-pixel layout never decides a cut.
   function top(el, sec) {
-    return el.getBoundingClientRect().top - sec.getBoundingClientRect().top;
+    return Math.floor(el.getBoundingClientRect().top - sec.getBoundingClientRect().top);
   }
   function bottom(el, sec) {
-    return el.getBoundingClientRect().bottom - sec.getBoundingClientRect().top;
+    return Math.ceil(el.getBoundingClientRect().bottom - sec.getBoundingClientRect().top);
   }
   function contentBottom(sec) {
     var last = 0;
