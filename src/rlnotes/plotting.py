@@ -1729,3 +1729,112 @@ def gpi_diagram(kind: str = "both", *, ax=None):
         a.set_aspect("equal")
         a.set_axis_off()
     return axes[0].figure
+
+
+# -- The k-armed testbed (rlnotes.bandits) ---------------------------------------------
+
+
+def _bandit_label(key) -> str:
+    """A legend entry: a number key is an epsilon (``figure_2_2``), a string as is."""
+    if isinstance(key, str):
+        return key
+    return f"ε = {key:g}"
+
+
+def bandit_curves(results, *, ax=None):
+    """The two panels of Sutton & Barto's Figures 2.2-2.4: average reward and the
+    % of runs that chose the optimal action, against the step.
+
+    Parameters
+    ----------
+    results
+        A mapping ``{name: BanditResult}``, as :func:`rlnotes.bandits.figure_2_2`,
+        ``figure_2_3`` and ``figure_2_4`` return it; a number key is read as an
+        epsilon (legend "ε = 0.1"), a string key is the legend entry.
+    ax
+        ``None`` (a new figure) or two Axes: reward on the first, % optimal on
+        the second.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from .bandits import BanditResult
+
+    if not isinstance(results, Mapping) or not results:
+        raise TypeError(
+            "results must be a non-empty mapping of name -> BanditResult, "
+            f"got {results!r}"
+        )
+    bad = [k for k, r in results.items() if not isinstance(r, BanditResult)]
+    if bad:
+        raise TypeError(f"results[{bad[0]!r}] must be a BanditResult")
+    steps = {len(r.average_reward) for r in results.values()}
+    if len(steps) > 1:
+        raise ValueError(
+            f"results must have the same number of steps, got {sorted(steps)}"
+        )
+    if ax is None:
+        fig, axes = plt.subplots(2, 1, figsize=(7, 5.6), sharex=True)
+    else:
+        axes = list(ax) if not isinstance(ax, mpl.axes.Axes) else [ax]
+        if len(axes) != 2:
+            raise ValueError(f"ax must be None or two Axes, got {len(axes)}")
+        fig = axes[0].figure
+    t = np.arange(1, steps.pop() + 1)
+    for key, r in results.items():
+        label = _bandit_label(key)
+        axes[0].plot(t, r.average_reward, lw=1.0, label=label)
+        axes[1].plot(t, 100 * r.optimal, lw=1.0, label=label)
+    axes[0].set_ylabel("average reward")
+    axes[1].set(xlabel="steps", ylabel="% optimal action", ylim=(0, 100))
+    axes[0].legend(loc="lower right", fontsize="small")
+    if ax is None:
+        fig.tight_layout()
+    return fig
+
+
+def bandit_arms(q_star, *, ax=None):
+    """One k-armed bandit problem as Sutton & Barto's Figure 2.1 draws it: the
+    reward distribution N(q*(a), 1) of each arm as a violin of its exact
+    density, with q*(a) marked.
+
+    Parameters
+    ----------
+    q_star
+        The true values ``q*(a)`` of one problem, shape ``(k,)`` (a row of
+        :attr:`rlnotes.bandits.Testbed.q_star`).
+    ax
+        ``None`` (a new figure) or the Axes to draw on.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    q_star = _checks.real_array("q_star", q_star)
+    if q_star.ndim != 1 or q_star.size == 0:
+        raise ValueError(
+            f"q_star must be a non-empty 1-d array, got shape {q_star.shape}"
+        )
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 3.6))
+    y = np.linspace(-3.5, 3.5, 141)
+    half_width = 0.4 * np.exp(-0.5 * y**2)  # the N(0, 1) density, peak 0.4 wide
+    for a, q in enumerate(q_star, start=1):
+        ax.fill_betweenx(y + q, a - half_width, a + half_width, color="0.8", lw=0)
+        ax.plot([a - 0.4, a + 0.4], [q, q], color="k", lw=1.2)
+        ax.annotate(
+            f"$q_*({a})$",
+            (a + 0.42, q),
+            fontsize="x-small",
+            va="center",
+        )
+    ax.axhline(0.0, color="0.5", lw=0.6, ls="--")
+    ax.set(
+        xlabel="action",
+        ylabel="reward distribution",
+        xticks=np.arange(1, q_star.size + 1),
+        xlim=(0.4, q_star.size + 0.9),
+    )
+    ax.figure.tight_layout()
+    return ax.figure
