@@ -18,6 +18,7 @@ chapters:
   - file: book/07_td_control
   - file: book/08_assignment
   - file: book/09_nstep_and_traces
+  - file: book/10_exploration_bandits
   - file: book/notation
   - file: book/glossary
   - file: book/errata
