@@ -23,7 +23,7 @@ def results():
 def test_bandit_curves_draws_both_panels_from_the_results(results):
     fig = plotting.bandit_curves(results)
     reward_ax, optimal_ax = fig.axes
-    assert [t.get_text() for t in reward_ax.get_legend().get_texts()] == [
+    assert [t.get_text() for t in optimal_ax.get_legend().get_texts()] == [
         "ε = 0",
         "UCB, c = 2",
     ]
@@ -33,6 +33,7 @@ def test_bandit_curves_draws_both_panels_from_the_results(results):
     for line, r in zip(optimal_ax.lines, results.values(), strict=True):
         np.testing.assert_allclose(line.get_ydata(), 100 * r.optimal)
     assert optimal_ax.get_ylabel() == "% optimal action"
+    assert plotting.check_text_size(fig) >= 9  # readable in the book's column
     plt.close(fig)
 
 
@@ -69,6 +70,7 @@ def test_bandit_arms_marks_each_q_star():
         xy = violin.get_paths()[0].vertices
         widest = xy[np.argmax(xy[:, 0])]
         assert widest[1] == pytest.approx(q) and widest[0] == pytest.approx(a + 0.4)
+    assert plotting.check_text_size(fig) >= 9
     plt.close(fig)
 
 

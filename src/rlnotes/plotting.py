@@ -1775,7 +1775,7 @@ def bandit_curves(results, *, ax=None):
             f"results must have the same number of steps, got {sorted(steps)}"
         )
     if ax is None:
-        fig, axes = plt.subplots(2, 1, figsize=(7, 5.6), sharex=True)
+        fig, axes = plt.subplots(1, 2, figsize=(9, 3.4))
     else:
         axes = list(ax) if not isinstance(ax, mpl.axes.Axes) else [ax]
         if len(axes) != 2:
@@ -1786,9 +1786,9 @@ def bandit_curves(results, *, ax=None):
         label = _bandit_label(key)
         axes[0].plot(t, r.average_reward, lw=1.0, label=label)
         axes[1].plot(t, 100 * r.optimal, lw=1.0, label=label)
-    axes[0].set_ylabel("average reward")
+    axes[0].set(xlabel="steps", ylabel="average reward")
     axes[1].set(xlabel="steps", ylabel="% optimal action", ylim=(0, 100))
-    axes[0].legend(loc="lower right", fontsize="small")
+    axes[1].legend(loc="lower right")
     if ax is None:
         fig.tight_layout()
     return fig
@@ -1818,23 +1818,19 @@ def bandit_arms(q_star, *, ax=None):
         )
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3.6))
-    y = np.linspace(-3.5, 3.5, 141)
+    y = np.linspace(-3.0, 3.0, 121)
     half_width = 0.4 * np.exp(-0.5 * y**2)  # the N(0, 1) density, peak 0.4 wide
     for a, q in enumerate(q_star, start=1):
         ax.fill_betweenx(y + q, a - half_width, a + half_width, color="0.8", lw=0)
-        ax.plot([a - 0.4, a + 0.4], [q, q], color="k", lw=1.2)
-        ax.annotate(
-            f"$q_*({a})$",
-            (a + 0.42, q),
-            fontsize="x-small",
-            va="center",
-        )
+        label = "$q_*(a)$" if a == 1 else None
+        ax.plot([a - 0.4, a + 0.4], [q, q], color="k", lw=1.5, label=label)
     ax.axhline(0.0, color="0.5", lw=0.6, ls="--")
+    ax.legend(loc="upper right")
     ax.set(
         xlabel="action",
         ylabel="reward distribution",
         xticks=np.arange(1, q_star.size + 1),
-        xlim=(0.4, q_star.size + 0.9),
+        xlim=(0.4, q_star.size + 0.6),
     )
     ax.figure.tight_layout()
     return ax.figure
