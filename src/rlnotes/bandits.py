@@ -165,6 +165,7 @@ def simulate(
     q_star = np.ascontiguousarray(bed.q_star.T)  # (k, runs), see _random_argmax
     Q = np.full((k, runs), Q1)
     N = np.zeros((k, runs))
+    q_flat, Q_flat, N_flat = q_star.ravel(), Q.ravel(), N.ravel()  # views
     optimal_arm = bed.optimal
     average_reward, optimal = np.empty(steps), np.empty(steps)
     for t in range(1, steps + 1):
@@ -180,10 +181,11 @@ def simulate(
             if e > 0:
                 explore = np.flatnonzero(rng.random(runs) < e)
                 A[explore] = rng.integers(k, size=explore.size)
-        R = q_star[A, cols] + rng.standard_normal(runs)
-        N[A, cols] += 1
-        step = (1.0 / N[A, cols]) if alpha is None else alpha
-        Q[A, cols] += step * (R - Q[A, cols])
+        at = A * runs + cols  # flat index of (A[run], run) in the (k, runs) arrays
+        R = q_flat[at] + rng.standard_normal(runs)
+        N_flat[at] += 1
+        step = (1.0 / N_flat[at]) if alpha is None else alpha
+        Q_flat[at] += step * (R - Q_flat[at])
         average_reward[t - 1] = R.mean()
         optimal[t - 1] = np.count_nonzero(A == optimal_arm) / runs
     Q, N = Q.T.copy(), N.T.copy()
