@@ -247,15 +247,35 @@ AXE_FAILING = ("serious", "critical")
 # Syntax-highlighted code (three quarters of a chapter's elements) is left
 # out too and checked by CODE_CONTRAST_JS instead, which covers every token
 # colour on the page in a fraction of the time.
-_AXE_RUN_JS = """async (impacts) => {
+#: JavaScript expression: ``(impacts) => ids`` of the axe rules that can never
+#: report a violation of one of ``impacts`` (a rule's impact is its own, when
+#: set, else the worst of its checks'). Switching them off changes no result
+#: the tests look at and saves a quarter of axe's time on a long page.
+AXE_UNREPORTABLE_JS = """((impacts) => {
+  const checks = axe._audit.data.checks || {};
+  return axe._audit.rules.filter((rule) => {
+    const ids = [...rule.any, ...rule.all, ...rule.none]
+      .map((c) => (typeof c === "string" ? c : c.id));
+    const can = rule.impact ? [rule.impact] : ids.map((c) => (checks[c] || {}).impact);
+    return can.length > 0 && can.every((i) => i && !impacts.includes(i));
+  }).map((rule) => rule.id);
+})"""
+
+_AXE_RUN_JS = (
+    """async (impacts) => {
   const context = { include: [document],
     exclude: [["mjx-container"], ["div.highlight pre"]] };
-  const result = await axe.run(context, { resultTypes: ["violations"] });
+  const off = """
+    + AXE_UNREPORTABLE_JS
+    + """(impacts);
+  const result = await axe.run(context, { resultTypes: ["violations"],
+    rules: Object.fromEntries(off.map((id) => [id, { enabled: false }])) });
   return result.violations.filter((v) => impacts.includes(v.impact)).map((v) => ({
     id: v.id, impact: v.impact, help: v.help, count: v.nodes.length,
     nodes: v.nodes.slice(0, 4).map((n) => n.target.join(" ")),
   }));
 }"""
+)
 
 
 def axe_violations(page, impacts: tuple[str, ...] = AXE_FAILING) -> list[dict]:

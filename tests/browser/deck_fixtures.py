@@ -16,7 +16,7 @@ from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
-from checks import RAW_TEX_JS
+from checks import AXE_FAILING, AXE_UNREPORTABLE_JS, RAW_TEX_JS
 from conftest import HTML, ROOT, VIEWPORT, toc_decks
 
 import browser
@@ -63,19 +63,32 @@ def open_deck(chromium, server, deck, scheme: str) -> DeckVisit:
     return visit
 
 
+#: [slide index, whether → has nowhere left to go], read in one round trip.
+_WALK_STATE = (
+    "[Reveal.getSlidePastCount(),"
+    " Reveal.isLastSlide() && !Reveal.availableFragments().next]"
+)
+
+
 def walk_with_arrow(page) -> list[int]:
-    """Press → from slide 1 until it stops moving; the slide index after each press."""
+    """Press → from slide 1 until it stops moving; the slide index after each press.
+
+    One key press per step (that is what proves → works) and one read after it.
+    """
     page.evaluate("Reveal.configure({transition: 'none'}); Reveal.slide(0, 0, 0)")
     page.locator(".reveal").focus()
-    total = page.evaluate("Reveal.getTotalSlides()")
-    fragments = page.evaluate("document.querySelectorAll('.reveal .fragment').length")
-    seen = [page.evaluate("Reveal.getSlidePastCount()")]
-    for _ in range(total + fragments + 2):
-        state = page.evaluate("[Reveal.getSlidePastCount(), Reveal.isLastSlide()]")
-        if state[1] and not page.evaluate("Reveal.availableFragments().next"):
+    presses = page.evaluate(
+        "Reveal.getTotalSlides()"
+        " + document.querySelectorAll('.reveal .fragment').length + 2"
+    )
+    past, at_end = page.evaluate(_WALK_STATE)
+    seen = [past]
+    for _ in range(presses):
+        if at_end:
             break
         page.keyboard.press("ArrowRight")
-        seen.append(page.evaluate("Reveal.getSlidePastCount()"))
+        past, at_end = page.evaluate(_WALK_STATE)
+        seen.append(past)
     return seen
 
 
@@ -84,6 +97,21 @@ def space_advances(page) -> bool:
     page.evaluate("Reveal.slide(0, 0, 0)")
     page.keyboard.press("Space")
     return page.evaluate("Reveal.getSlidePastCount()") == 1
+
+
+#: axe-core on the whole deck; rules that cannot report a failing impact are off.
+_DECK_AXE_JS = (
+    """async (impacts) => {
+  const off = """
+    + AXE_UNREPORTABLE_JS
+    + """(impacts);
+  const r = await axe.run(document, {resultTypes: ["violations"], preload: false,
+    rules: Object.fromEntries(off.map((id) => [id, {enabled: false}]))});
+  return r.violations.filter((v) => impacts.includes(v.impact))
+    .map((v) => ({id: v.id, impact: v.impact,
+                  nodes: v.nodes.slice(0, 3).map((x) => x.target.join(" "))}));
+}"""
+)
 
 
 def run_axe(page, slides: list[int]) -> list[dict]:
@@ -95,16 +123,7 @@ def run_axe(page, slides: list[int]) -> list[dict]:
             f"(() => {{ const i = Reveal.getIndices(Reveal.getSlides()[{n}]);"
             " Reveal.slide(i.h, i.v, 99); })()"
         )
-        result = page.evaluate(
-            """async () => {
-              const r = await axe.run(document,
-                {resultTypes: ["violations"], preload: false});
-              return r.violations
-                .filter(v => v.impact === "serious" || v.impact === "critical")
-                .map(v => ({id: v.id, impact: v.impact,
-                            nodes: v.nodes.slice(0, 3).map(x => x.target.join(" "))}));
-            }"""
-        )
+        result = page.evaluate(_DECK_AXE_JS, list(AXE_FAILING))
         found += [dict(v, slide=n + 1) for v in result]
     return found
 
