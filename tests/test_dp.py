@@ -102,7 +102,9 @@ def test_value_iteration_and_policy_iteration_agree(make):
     # Both policies are optimal (they may break ties differently).
     for result in (vi, pi):
         np.testing.assert_allclose(mdp.mrp(result.policy).values(), pi.V, atol=1e-6)
-    assert np.all(vi.V >= dp.policy_evaluation(mdp, rl.uniform_policy(mdp)) - 1e-9)
+    # no better than optimal: the uniform policy's exact value (a linear solve;
+    # iterating to it takes thousands of sweeps on the undiscounted windy grid)
+    assert np.all(vi.V >= mdp.mrp(rl.uniform_policy(mdp)).values() - 1e-9)
 
 
 def test_greedy_policy_of_v_star_can_loop_when_undiscounted():
