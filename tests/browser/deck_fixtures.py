@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 from checks import AXE_FAILING, AXE_UNREPORTABLE_JS, RAW_TEX_JS
-from conftest import HTML, ROOT, VIEWPORT, toc_decks
+from conftest import HTML, ROOT, TIMEOUT_MS, VIEWPORT, toc_decks
 
 import browser
 
@@ -48,6 +48,8 @@ class DeckVisit:
 def open_deck(chromium, server, deck, scheme: str) -> DeckVisit:
     """Open ``deck`` over ``scheme`` with the network cut off; wait for reveal."""
     context = chromium.new_context(viewport=VIEWPORT)
+    # as open_visit: a loaded machine needs more than the 30 s default to load
+    context.set_default_timeout(TIMEOUT_MS)
     log = browser.block_network(context)
     visit = DeckVisit(deck, scheme, None, log.blocked)
     context.on(
