@@ -12,6 +12,36 @@ from .loop import MAX_STEPS, check_max_steps, rollout, warn_truncated
 from .mc import _check, _prepare
 
 
+class _Episodes:
+    """The checked arguments of a TD prediction run, and its episodes.
+
+    ``for i, transitions in enumerate(run)`` plays the episodes one by one; each
+    ``transitions`` is lazy, so the caller learns from a step before the next
+    action is chosen. Only the first ``env.reset`` is seeded (the generators then
+    continue). ``cut`` counts the episodes that ``max_steps`` truncated, for
+    :func:`~rlnotes.loop.warn_truncated`.
+    """
+
+    def __init__(self, env, policy, episodes, alpha, gamma, seed, V0, max_steps):
+        self.episodes, self.gamma, self.alpha = _check(episodes, gamma, alpha)
+        if self.alpha is None:
+            raise TypeError("alpha must be a real number in (0, 1], got None")
+        self.max_steps = check_max_steps(max_steps)
+        self.act, self.V = _prepare(env, policy, V0, seed)
+        self.env, self.seed, self.cut = env, seed, 0
+
+    def __iter__(self):
+        for i in range(self.episodes):
+            yield self._transitions(self.seed if i == 0 else None)
+
+    def _transitions(self, seed):
+        steps = 0
+        for step in rollout(self.env, self.act, seed=seed, max_steps=self.max_steps):
+            steps += 1
+            yield step
+        self.cut += step.truncated and steps == self.max_steps
+
+
 def td0_prediction(
     env,
     policy,
@@ -38,28 +68,18 @@ def td0_prediction(
         ``V`` of length n, or with ``history=True`` the (episodes, n) estimates after
         each episode.
     """
-    episodes, gamma, alpha = _check(episodes, gamma, alpha)
-    if alpha is None:
-        raise TypeError("alpha must be a real number in (0, 1], got None")
-    max_steps = check_max_steps(max_steps)
-    act, V0 = _prepare(env, policy, V0, seed)
-    V = V0.tolist()  # Python floats: the same arithmetic, less overhead per step
-    H = np.empty((episodes, len(V)))
-    cut = 0
-    for i in range(episodes):
-        steps = 0
-        # the last step's ``truncated`` is read after the loop
-        for s, _, r, s1, terminated, truncated in rollout(  # noqa: B007
-            env, act, seed=seed if i == 0 else None, max_steps=max_steps
-        ):
+    run = _Episodes(env, policy, episodes, alpha, gamma, seed, V0, max_steps)
+    alpha, gamma = run.alpha, run.gamma
+    V = run.V.tolist()  # Python floats: the same arithmetic, less overhead per step
+    H = np.empty((run.episodes, len(V)))
+    for i, transitions in enumerate(run):
+        for s, _, r, s1, terminated, _ in transitions:
             s, s1 = int(s), int(s1)
             if terminated:
                 V[s1] = 0.0
             V[s] += alpha * (r + gamma * V[s1] - V[s])
-            steps += 1
-        cut += truncated and steps == max_steps
         H[i] = V
-    warn_truncated("td0_prediction", cut, episodes, max_steps)
+    warn_truncated("td0_prediction", run.cut, run.episodes, run.max_steps)
     return H if history else np.array(V)
 
 
@@ -92,14 +112,10 @@ def n_step_td_prediction(
     from . import _checks
 
     n = _checks.positive_int("n", n, allow_zero=False)
-    episodes, gamma, alpha = _check(episodes, gamma, alpha)
-    if alpha is None:
-        raise TypeError("alpha must be a real number in (0, 1], got None")
-    max_steps = check_max_steps(max_steps)
-    act, V = _prepare(env, policy, V0, seed)
-    H = np.empty((episodes, len(V)))
-    powers = gamma ** np.arange(n + 1)
-    cut = 0
+    run = _Episodes(env, policy, episodes, alpha, gamma, seed, V0, max_steps)
+    alpha, V = run.alpha, run.V
+    H = np.empty((run.episodes, len(V)))
+    powers = run.gamma ** np.arange(n + 1)
 
     def n_step_return(rewards, tau, end, last_value):
         """``sum_{i < end - tau} gamma^i R_{tau+i+1} + gamma^(end-tau) last_value``."""
@@ -107,11 +123,9 @@ def n_step_td_prediction(
         G = float(np.dot(powers[:k], rewards[tau:end])) if k > 1 else rewards[tau]
         return G + powers[k] * last_value
 
-    for i in range(episodes):
+    for i, transitions in enumerate(run):
         states, rewards = [], []
-        for t, step in enumerate(
-            rollout(env, act, seed=seed if i == 0 else None, max_steps=max_steps)
-        ):
+        for t, step in enumerate(transitions):
             states.append(int(step.s))
             rewards.append(step.r)
             s1 = int(step.s1)
@@ -123,13 +137,12 @@ def n_step_td_prediction(
                 last = 0.0 if step.terminated else V[s1]
                 V[s] += alpha * (n_step_return(rewards, tau, t + 1, last) - V[s])
         T = len(states)
-        cut += step.truncated and T == max_steps
         last = 0.0 if step.terminated else V[s1]
         for tau in range(max(T - n + 1, 0), T):  # returns cut short by the end
             s = states[tau]
             V[s] += alpha * (n_step_return(rewards, tau, T, last) - V[s])
         H[i] = V
-    warn_truncated("n_step_td_prediction", cut, episodes, max_steps)
+    warn_truncated("n_step_td_prediction", run.cut, run.episodes, run.max_steps)
     return H if history else V
 
 
@@ -164,30 +177,22 @@ def td_lambda_prediction(
         raise ValueError(
             f"traces must be 'accumulating' or 'replacing', got {traces!r}"
         )
-    episodes, gamma, alpha = _check(episodes, gamma, alpha)
-    if alpha is None:
-        raise TypeError("alpha must be a real number in (0, 1], got None")
-    max_steps = check_max_steps(max_steps)
-    act, V = _prepare(env, policy, V0, seed)
-    H = np.empty((episodes, len(V)))
+    run = _Episodes(env, policy, episodes, alpha, gamma, seed, V0, max_steps)
+    alpha, gamma, V = run.alpha, run.gamma, run.V
+    H = np.empty((run.episodes, len(V)))
     E = np.zeros(len(V))
     decay = gamma * lam
-    cut = 0
-    for i in range(episodes):
+    accumulate = traces == "accumulating"
+    for i, transitions in enumerate(run):
         E[:] = 0.0
-        steps = 0
-        for step in rollout(
-            env, act, seed=seed if i == 0 else None, max_steps=max_steps
-        ):
+        for step in transitions:
             s, s1 = int(step.s), int(step.s1)
             if step.terminated:
                 V[s1] = 0.0
             delta = step.r + gamma * V[s1] - V[s]
-            E[s] = E[s] + 1.0 if traces == "accumulating" else 1.0
+            E[s] = E[s] + 1.0 if accumulate else 1.0
             V += alpha * delta * E
             E *= decay
-            steps += 1
-        cut += steps > 0 and step.truncated and steps == max_steps
         H[i] = V
-    warn_truncated("td_lambda_prediction", cut, episodes, max_steps)
+    warn_truncated("td_lambda_prediction", run.cut, run.episodes, run.max_steps)
     return H if history else V
