@@ -906,31 +906,35 @@ def chains():
     return chains
 
 
-for fname in ("communication_classes", "period", "stationary_distributions"):
-    add(
-        G,
-        f"{fname}: non-square",
-        lambda f=fname: getattr(chains(), f)([[0.5, 0.5]]),
-        "P",
-    )  # noqa: E501
-    add(
-        G,
-        f"{fname}: not stochastic",
-        lambda f=fname: getattr(chains(), f)([[0.5, 0.2], [0, 1]]),
-        "P",
-    )  # noqa: E501
-    add(
-        G,
-        f"{fname}: strings",
-        lambda f=fname: getattr(chains(), f)([["1", "0"], ["0", "1"]]),
-        "P",
-    )  # noqa: E501
-add(
-    G,
-    "communication_classes: sparse complex",
-    lambda: chains().communication_classes(sparse(np.eye(2)).astype(complex)),
-    "P",
-)  # noqa: E501
+# Every structure function checks P as a transition matrix, not only the ones that
+# solve for a distribution: a graph read off a non-stochastic P would be wrong too.
+STRUCTURE = (
+    "communication_classes",
+    "recurrent_classes",
+    "class_periods",
+    "period",
+    "is_irreducible",
+    "is_aperiodic",
+    "stationary_distributions",
+)
+bad_chain_P = {  # built inside each call, like the fixtures above
+    "non-square": lambda: [[0.5, 0.5]],
+    "not stochastic": lambda: [[0.5, 0.2], [0, 1]],
+    "strings": lambda: [["1", "0"], ["0", "1"]],
+    "complex": lambda: np.eye(2) + 0j,
+    "bools": lambda: np.eye(2, dtype=bool),
+    "sparse not stochastic": lambda: sparse([[0.5, 0.2], [0, 1]]),
+    "sparse complex": lambda: sparse(np.eye(2)).astype(complex),
+    "sparse bools": lambda: sparse(np.eye(2)).astype(bool),
+}
+for fname in STRUCTURE:
+    for kind, build in bad_chain_P.items():
+        add(
+            G,
+            f"{fname}: {kind}",
+            lambda f=fname, b=build: getattr(chains(), f)(b()),
+            "P",
+        )
 add(
     G,
     "stationary_distributions: sparse NaN",
@@ -942,6 +946,13 @@ add(
 )  # noqa: E501
 add(G, "gth_solve: non-square", lambda: chains().gth_solve([[1.0, 0.0]]), "A")
 add(G, "gth_solve: NaN", lambda: chains().gth_solve([[np.nan, 1.0], [1.0, 0.0]]), "A")
+add(
+    G,
+    "gth_solve: sparse complex",
+    lambda: chains().gth_solve(sparse(np.eye(2)).astype(complex)),
+    "A",
+)
+add(G, "gth_solve: bools", lambda: chains().gth_solve(np.eye(2, dtype=bool)), "A")
 
 # --- agents and schedules ---------------------------------------------------------------
 

@@ -14,6 +14,9 @@ Plain functions on a transition matrix ``P[s, s']`` (a dense array or a
   never subtracts and so stays accurate where ``pi (P - I) = 0`` solved by least
   squares looks rank-deficient (QuantEcon's KMR chain).
 
+Every function checks its argument first: ``P`` must be a square, finite,
+non-negative real matrix whose rows sum to 1 (``gth_solve``'s ``A`` only square,
+finite and real), dense or sparse; strings, bools and complex numbers are refused.
 Classes are returned as sorted index arrays, ordered by their smallest state, so the
 results do not depend on the graph library's labelling. ``scipy`` is imported only
 when a function runs, so ``import rlnotes`` stays fast.
@@ -40,15 +43,16 @@ __all__ = [
 
 
 def _square(P, name: str = "P"):
-    """``P`` as a checked square float matrix: a read-only array, or CSR if sparse."""
+    """``P`` as a checked square float matrix: a read-only array, or CSR if sparse.
+
+    Sparse input must hold real numbers (bool and complex data are refused, as for
+    dense input) and is canonical after the check: duplicates summed, zeros dropped.
+    """
     from scipy import sparse
 
-    if sparse.issparse(P):
-        M = sparse.csr_array(P, dtype=float)
-        if M.ndim != 2:
-            raise ValueError(f"{name} must be 2-dimensional, got shape {M.shape}")
-        if not np.all(np.isfinite(M.data)):
-            raise ValueError(f"{name} contains NaN or infinite entries")
+    if _checks.is_sparse(P):
+        indptr, indices, data = _checks.sparse_rows(name, P, P.shape)
+        M = sparse.csr_array((data, indices, indptr), shape=P.shape)
     else:
         M = _checks.square_ndim(name, P, 2)
     if M.shape[0] != M.shape[1] or M.shape[0] == 0:
@@ -58,17 +62,23 @@ def _square(P, name: str = "P"):
     return M
 
 
-def _edges(P):
-    """The graph of ``P`` as CSR with one stored 1 per edge ``P[s, s'] > 0``."""
+def _structure(P):
+    """The checked transition matrix ``M``, its graph ``G`` and its classes.
+
+    ``M`` is ``P`` checked as a transition matrix (square, non-negative, each row
+    summing to 1); ``G`` is CSR with one stored 1 per edge ``P[s, s'] > 0``; ``k``
+    is the number of communication classes and ``labels[s]`` the class of ``s``.
+    """
     from scipy import sparse
 
     M = _square(P)
-    M = sparse.csr_array(M) if not sparse.issparse(M) else M
-    if np.any(M.data < 0):
-        raise ValueError("P has a negative entry; a transition matrix is non-negative")
+    if sparse.issparse(M):
+        _checks.stochastic_csr("P", M.indptr, M.indices, M.data, lambda row: row)
+    else:
+        _checks.stochastic_rows("P", M, lambda index: index[0])
     G = sparse.csr_array(M > 0, dtype=np.int8)
-    G.eliminate_zeros()
-    return G
+    k, labels = _labels(G)
+    return M, G, k, labels
 
 
 def _labels(G) -> tuple[int, np.ndarray]:
@@ -103,8 +113,7 @@ def communication_classes(P) -> list[np.ndarray]:
     ``s`` and ``s'`` communicate when each is reachable from the other; the classes
     partition the states. Ordered by their smallest state.
     """
-    G = _edges(P)
-    k, labels = _labels(G)
+    _, _, k, labels = _structure(P)
     return _classes(labels, np.ones(k, dtype=bool))
 
 
@@ -113,8 +122,7 @@ def recurrent_classes(P) -> list[np.ndarray]:
 
     A finite chain has at least one; the states outside them are transient.
     """
-    G = _edges(P)
-    k, labels = _labels(G)
+    _, G, k, labels = _structure(P)
     return _classes(labels, _closed(G, k, labels))
 
 
@@ -125,12 +133,16 @@ def class_periods(P) -> list[int]:
     states. A class without any cycle (one transient state with no self-loop) has
     period 0, the gcd of the empty set.
     """
+    _, G, k, labels = _structure(P)
+    return _periods(G, k, labels)
+
+
+def _periods(G, k: int, labels: np.ndarray) -> list[int]:
+    """:func:`class_periods` from the graph and classes of :func:`_structure`."""
     from scipy import sparse
     from scipy.sparse.csgraph import breadth_first_order
 
-    G = _edges(P)
     n = G.shape[0]
-    k, labels = _labels(G)
     rows, cols = G.nonzero()
     inside = labels[rows] == labels[cols]
     rows, cols = rows[inside], cols[inside]
@@ -160,16 +172,15 @@ def period(P) -> int:
     """The period of the chain: the least common multiple of the periods of its
     recurrent classes (QuantEcon's convention), so that of an irreducible chain is
     its class's period, and 1 means aperiodic."""
-    G = _edges(P)
-    k, labels = _labels(G)
+    _, G, k, labels = _structure(P)
     closed = _closed(G, k, labels)
-    periods = class_periods(P)
+    periods = _periods(G, k, labels)
     return math.lcm(*(p for p, c in zip(periods, closed, strict=True) if c))
 
 
 def is_irreducible(P) -> bool:
     """True when every state reaches every other: one communication class."""
-    return _labels(_edges(P))[0] == 1
+    return _structure(P)[2] == 1
 
 
 def is_aperiodic(P) -> bool:
@@ -223,17 +234,8 @@ def stationary_distributions(P) -> np.ndarray:
     """
     from scipy import sparse
 
-    G = _edges(P)
-    k, labels = _labels(G)
-    M = _square(P)
+    M, G, k, labels = _structure(P)
     n = M.shape[0]
-    sums = np.asarray(M.sum(axis=1)).ravel()
-    bad = np.flatnonzero(np.abs(sums - 1.0) > _checks.ATOL)
-    if bad.size:
-        raise ValueError(
-            f"P row {bad[0]} sums to {sums[bad[0]]:.12g}, not 1; each row must be a "
-            "probability distribution"
-        )
     classes = _classes(labels, _closed(G, k, labels))
     pi = np.zeros((len(classes), n))
     for i, c in enumerate(classes):
