@@ -11,8 +11,8 @@ ROOT = Path(__file__).resolve().parent.parent
 
 #: Cases still taken silently, left to the module's owner. Empty since rlnotes.chains
 #: checks every P as a transition matrix (rows summing to 1, real dense or sparse
-#: data). A fixed gap is removed from this set; a new failure may not be added
-#: without a reason.
+#: data; the direct tests are in test_mutants_chains.py). A fixed gap is removed from
+#: this set; a new failure may not be added without a reason.
 KNOWN_GAPS: set[str] = set()
 
 
@@ -93,53 +93,3 @@ def test_the_guard_puts_an_outer_alarm_back(badinput):
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
-
-
-STRUCTURE = [
-    "communication_classes",
-    "recurrent_classes",
-    "class_periods",
-    "period",
-    "is_irreducible",
-    "is_aperiodic",
-    "stationary_distributions",
-]
-
-
-@pytest.mark.parametrize("fname", STRUCTURE)
-def test_chain_structure_checks_p_as_a_transition_matrix(fname):
-    """The structure of a non-stochastic or non-real P is not computed: each
-    function names the bad row or the dtype (the gaps the catalogue found)."""
-    import numpy as np
-    from scipy import sparse
-
-    from rlnotes import chains
-
-    f = getattr(chains, fname)
-    with pytest.raises(ValueError, match=r"P row 0 sums to 0\.7, not 1"):
-        f([[0.5, 0.2], [0.0, 1.0]])
-    with pytest.raises(ValueError, match=r"P row 1 sums to 2, not 1"):
-        f(sparse.csr_array(np.array([[0.0, 1.0], [1.0, 1.0]])))
-    with pytest.raises(TypeError, match="P must hold real numbers.*complex128"):
-        f(sparse.csr_array(np.eye(2)).astype(complex))
-    with pytest.raises(TypeError, match="P must hold real numbers.*bool"):
-        f(sparse.csr_array(np.eye(2)).astype(bool))
-    with pytest.raises(TypeError, match="P must be an array of real numbers.*complex"):
-        f(np.eye(2) + 0j)
-    with pytest.raises(ValueError, match=r"P row 1 has a negative probability -0\.5"):
-        f(sparse.csr_array(np.array([[1.0, 0.0], [1.5, -0.5]])))
-    # The same chain, stored with a duplicate entry and an explicit zero, is fine.
-    coo = sparse.coo_array(([0.5, 0.5, 0.0, 1.0], ([0, 0, 1, 1], [1, 1, 0, 1])))
-    assert repr(f(coo)) == repr(f(np.array([[0.0, 1.0], [0.0, 1.0]])))
-
-
-def test_gth_solve_refuses_non_real_data():
-    import numpy as np
-    from scipy import sparse
-
-    from rlnotes import chains
-
-    with pytest.raises(TypeError, match="A must hold real numbers.*complex128"):
-        chains.gth_solve(sparse.csr_array(np.eye(2)).astype(complex))
-    with pytest.raises(TypeError, match="A must be an array of real numbers.*bool"):
-        chains.gth_solve(np.eye(2, dtype=bool))
