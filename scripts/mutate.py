@@ -27,6 +27,7 @@ Usage::
 
     python scripts/mutate.py [--modules policies,dp] [--jobs 2] [--list]
     python scripts/mutate.py --modules policies --keys survivors.txt
+    python scripts/mutate.py --modules dp --progress   # each outcome as it comes
 """
 
 from __future__ import annotations
@@ -69,7 +70,7 @@ MODULES = {
     "agents": ["test_agents.py", "test_behaviour.py"],
     "loop": ["test_loop.py", "test_behaviour.py", "test_mutants_loop.py"],
     "models": ["test_models.py", "test_validation.py", "test_chains.py", "test_dp.py"],
-    "dp": ["test_dp.py", "test_behaviour.py"],
+    "dp": ["test_dp.py", "test_behaviour.py", "test_classic_dp.py"],
 }
 DEFAULT = list(MODULES)
 APPLY_ERROR = 99  # exit code of a child that could not install its mutant
@@ -491,9 +492,9 @@ class _Runner:
     """pytest plugin: after collection, runs the whole mutation loop in place of
     pytest's own test loop (items are collected once; each mutant is a fork)."""
 
-    def __init__(self, selected, jobs, timeout_factor=4.0, keys=None):
+    def __init__(self, selected, jobs, timeout_factor=4.0, keys=None, progress=False):
         self.selected, self.jobs, self.factor = selected, jobs, timeout_factor
-        self.keys = keys
+        self.keys, self.progress = keys, progress
         self.rows, self.survivors, self.failed = [], [], None
 
     def pytest_runtestloop(self, session):
@@ -561,18 +562,20 @@ class _Runner:
             time.sleep(0.01)
             for pid, (m, t0) in list(running.items()):
                 done, status = os.waitpid(pid, os.WNOHANG)
+                if done == 0 and time.monotonic() - t0 <= limit:
+                    continue  # still running
                 if done == 0:
-                    if time.monotonic() - t0 > limit:
-                        os.kill(pid, signal.SIGKILL)
-                        os.waitpid(pid, 0)
-                        m.status = "timeout"
-                        del running[pid]
-                    continue
-                code = os.waitstatus_to_exitcode(status)
-                if code == APPLY_ERROR:
-                    sys.exit(f"stopping: the runner could not apply {m.describe()}")
-                m.status = "survived" if code == 0 else "killed"
+                    os.kill(pid, signal.SIGKILL)
+                    os.waitpid(pid, 0)
+                    m.status = "timeout"
+                else:
+                    code = os.waitstatus_to_exitcode(status)
+                    if code == APPLY_ERROR:
+                        sys.exit(f"stopping: the runner could not apply {m.describe()}")
+                    m.status = "survived" if code == 0 else "killed"
                 del running[pid]
+                if self.progress:
+                    print(f"    {m.status}: {m.key}", file=sys.stderr, flush=True)
 
 
 def _apply_and_run(m: Mutant) -> bool:
@@ -638,6 +641,11 @@ def main(argv=None) -> int:
     )
     parser.add_argument("--list", action="store_true", help="list the mutants and stop")
     parser.add_argument(
+        "--progress",
+        action="store_true",
+        help="print each mutant's outcome as it comes (a long run's partial figure)",
+    )
+    parser.add_argument(
         "--keys",
         help="run only the mutants whose keys this file lists (e.g. the 'key:' lines "
         "of an earlier run's survivors): to check that new tests kill them",
@@ -674,7 +682,7 @@ def main(argv=None) -> int:
                 line = line[len("key: ") :]
             if line and not line.startswith("#"):
                 keys.add(line)
-    runner = _Runner(selected, max(1, args.jobs), keys=keys)
+    runner = _Runner(selected, max(1, args.jobs), keys=keys, progress=args.progress)
     pytest.main(
         [*(str(ROOT / "tests" / f) for f in files), *PYTEST_ARGS], plugins=[runner]
     )
