@@ -232,13 +232,10 @@ def stationary_distributions(P) -> np.ndarray:
     is zero elsewhere; every stationary distribution of the chain is a mixture of
     the rows. The chain's distribution is unique exactly when there is one row.
     """
-    from scipy import sparse
-
     M, G, k, labels = _structure(P)
     n = M.shape[0]
     classes = _classes(labels, _closed(G, k, labels))
     pi = np.zeros((len(classes), n))
     for i, c in enumerate(classes):
-        block = M[c][:, c] if sparse.issparse(M) else M[np.ix_(c, c)]
-        pi[i, c] = gth_solve(block)
+        pi[i, c] = gth_solve(M[np.ix_(c, c)])  # a dense array or CSR block
     return pi
