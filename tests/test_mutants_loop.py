@@ -76,3 +76,21 @@ def test_the_progress_bar_counts_episodes(capsys):
     err = capsys.readouterr().err
     assert "episodes: 100%" in err and "2/2 [" in err
     assert re.search(r"episode/s|s/episode", err)  # the unit, whatever the rate
+
+
+class PredictOnly:
+    def predict(self, s):
+        return RIGHT
+
+
+class LearnOnly:
+    def learn(self, s, a, r, s1, t):
+        pass
+
+
+@pytest.mark.parametrize("agent", [PredictOnly(), LearnOnly()], ids=type)
+def test_an_agent_needs_both_predict_and_learn(agent):
+    """An agent missing either method is refused before any episode runs."""
+    env = gym.make("rlnotes/RandomWalk-v0")
+    with pytest.raises(TypeError, match=r"^agent must have predict\(s\) and learn"):
+        rl.run_episodes(agent, env, 1)
