@@ -70,7 +70,12 @@ MODULES = {
     "agents": ["test_agents.py", "test_behaviour.py"],
     "loop": ["test_loop.py", "test_behaviour.py", "test_mutants_loop.py"],
     "models": ["test_models.py", "test_validation.py", "test_chains.py", "test_dp.py"],
-    "dp": ["test_dp.py", "test_behaviour.py", "test_classic_dp.py"],
+    "dp": [
+        "test_dp.py",
+        "test_behaviour.py",
+        "test_classic_dp.py",
+        "test_mutants_dp.py",
+    ],
 }
 DEFAULT = list(MODULES)
 APPLY_ERROR = 99  # exit code of a child that could not install its mutant
