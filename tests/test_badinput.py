@@ -9,15 +9,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
-#: Cases still taken silently, left to the module's owner (engine: rlnotes.chains
-#: checks that P is square, finite and non-negative but not that its rows sum to 1,
-#: and converts sparse complex data with only a ComplexWarning). A fixed gap may
-#: be removed from this set; a new failure may not be added without a reason.
-KNOWN_GAPS = {
-    "communication_classes: not stochastic",
-    "period: not stochastic",
-    "communication_classes: sparse complex",
-}
+#: Cases still taken silently, left to the module's owner. Empty since rlnotes.chains
+#: checks every P as a transition matrix (rows summing to 1, real dense or sparse
+#: data; the direct tests are in test_mutants_chains.py). A fixed gap is removed from
+#: this set; a new failure may not be added without a reason.
+KNOWN_GAPS: set[str] = set()
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +27,7 @@ def badinput():
     return module
 
 
-@pytest.mark.timeout(600)  # 319 calls; the loaded 2-core box needs more than 120 s
+@pytest.mark.timeout(600)  # 367 calls; the loaded 2-core box needs more than 120 s
 def test_every_malformed_input_is_refused(badinput):
     counts, failures = badinput.run(limit=30.0)
     unexpected = [
