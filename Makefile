@@ -157,7 +157,7 @@ test: lint unit nbval book-strict book-pdf slides slides-pdf browser
 lint: $(STAMP)
 	$(BIN)/ruff check $(LINT_PATHS)
 	$(BIN)/ruff format --check $(LINT_PATHS)
-	$(BIN)/python scripts/nbcheck.py $(NOTEBOOKS)
+	$(BIN)/python scripts/nbcheck.py $(NOTEBOOKS) $(wildcard book/*.md)
 
 # pytest exits 5 when it collects no tests; that is not a failure here.
 # Every test has a time limit (pytest-timeout, `timeout` in pyproject.toml).
