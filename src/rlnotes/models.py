@@ -799,7 +799,11 @@ class MDP(_Stored, _Labelled):
                         ends[s1] |= bool(done)
                 rows.append(row)
         start = getattr(base, "initial_state_distrib", None)
-        start = ~ends if start is None else _checks.real_array("start", start, (S,)) > 0
+        if start is None:
+            start = ~ends
+        else:
+            name = "env.unwrapped.initial_state_distrib"
+            start = _checks.real_array(name, start, (S,)) > 0
         steps = [(s, s1) for s, s1 in steps if not ends[s]]
         live = _reachable(_graph(steps, S), start)
         for s in np.flatnonzero(live & ~ends):
