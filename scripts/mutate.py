@@ -67,7 +67,13 @@ MODULES = {
     "chains": ["test_chains.py", "test_models.py"],
     "agents": ["test_agents.py", "test_behaviour.py"],
     "loop": ["test_loop.py", "test_behaviour.py", "test_mutants_loop.py"],
-    "models": ["test_models.py", "test_validation.py", "test_chains.py", "test_dp.py"],
+    "models": [
+        "test_models.py",
+        "test_validation.py",
+        "test_chains.py",
+        "test_dp.py",
+        "test_mutants_models.py",
+    ],
     "dp": ["test_dp.py", "test_behaviour.py"],
 }
 DEFAULT = list(MODULES)
