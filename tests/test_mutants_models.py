@@ -549,3 +549,18 @@ def test_from_gymnasium_refuses_bad_outcomes(outcome, error, match):
     table = {0: {0: [outcome]}, 1: {0: [(1.0, 1, 0.0, False)]}}
     with pytest.raises(error, match=match):
         rl.MDP.from_gymnasium(FakeEnv(table, 2, 1), 0.9)
+
+
+def test_csr_transpose_and_row_selection_of_a_rectangular_matrix():
+    # dp transposes the (S*A, S) matrix of an MDP: not only square ones.
+    M = np.array([[0.0, 2.0, 0.0], [1.0, 0.0, 3.0], [0.0, 0.0, 0.0], [4.0, 5.0, 0.0]])
+    m = models._CSR.from_dense(M)
+    t = m.transpose()
+    assert t.shape == (3, 4)
+    np.testing.assert_array_equal(t.dense(), M.T)
+    picked = m.select_rows(np.array([3, 1, 1, 2, 0]))
+    assert picked.shape == (5, 3)
+    np.testing.assert_array_equal(picked.dense(), M[[3, 1, 1, 2, 0]])
+    np.testing.assert_array_equal(m.diagonal(), [0.0, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(m.diagonal(2), [0.0, 1.0, 0.0, 5.0])
+    np.testing.assert_array_equal(m.row_sums(), [2.0, 4.0, 0.0, 9.0])
