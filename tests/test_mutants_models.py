@@ -125,7 +125,7 @@ def test_unknown_state_message_lists_at_most_12_states(n):
 
 def test_unknown_start_hints_at_distributions_only_for_tuples():
     chain = rl.MarkovChain([[1.0, 0.0], [0.0, 1.0]], ["x", "y"])
-    with pytest.raises(ValueError, match="must be a list or an array, not a tuple"):
+    with pytest.raises(ValueError, match="must be a list or an array, not a tuple$"):
         chain.distribution(1, (0.5, 0.5))
     with pytest.raises(ValueError, match="unknown state 'z'") as err:
         chain.distribution(1, "z")
@@ -564,3 +564,33 @@ def test_csr_transpose_and_row_selection_of_a_rectangular_matrix():
     np.testing.assert_array_equal(m.diagonal(), [0.0, 0.0, 0.0, 0.0])
     np.testing.assert_array_equal(m.diagonal(2), [0.0, 1.0, 0.0, 5.0])
     np.testing.assert_array_equal(m.row_sums(), [2.0, 4.0, 0.0, 9.0])
+
+
+def test_from_gymnasium_without_a_start_distribution_starts_anywhere_alive():
+    # No initial_state_distrib: every state that does not end an episode is a
+    # possible start, so 2 stays non-terminal, and 3 (now a start) stepping into
+    # the end state 1 without ending is an inconsistency.
+    table = {
+        0: {0: [(1.0, 2, -1.0, False)]},
+        1: {0: [(1.0, 2, 0.0, False)]},
+        2: {0: [(1.0, 1, 1.0, True)]},
+    }
+    mdp = rl.MDP.from_gymnasium(FakeEnv(table, 3, 1), 0.9)
+    np.testing.assert_array_equal(mdp.terminal, [False, True, False])
+    table[3] = {0: [(1.0, 1, 5.0, False)]}
+    with pytest.raises(ValueError, match=r"state 1 ends the episode .* \(s=3, a=0\)"):
+        rl.MDP.from_gymnasium(FakeEnv(table, 4, 1), 0.9)
+
+
+def test_several_closed_classes_are_listed_in_the_message():
+    chain = rl.MarkovChain(np.eye(3)[[0, 0, 2]], ["A", "B", "C"])
+    with pytest.raises(ValueError, match=r"states \(\('A',\); \('C',\)\); "):
+        chain.stationary_distribution()
+
+
+def test_bad_value_vectors_are_named_V():
+    mrp = rl.MRP(SRI_P, [1.0, 2.0, 3.0], 0.5)
+    with pytest.raises(ValueError, match=r"^V must have shape \(3,\), got \(2,\)"):
+        mrp.backup([1.0, 2.0])
+    with pytest.raises(ValueError, match=r"^V must have shape \(3,\), got \(2,\)"):
+        next(mrp.sweeps([1.0, 2.0]))
