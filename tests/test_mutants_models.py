@@ -329,15 +329,17 @@ def test_dense_limit_is_inclusive(monkeypatch):
 
 
 def test_dense_input_above_the_limit_is_stored_sparse(monkeypatch):
+    dense, _ = random_mdp(5, 3, seed=1)  # built before the limit is lowered
+    reference = dense.P_sa.copy()
     monkeypatch.setattr(models, "DENSE_LIMIT", 4)
     chain = rl.MarkovChain(np.array(STUDENT_P), STUDENT_STATES)
     assert "P" not in vars(chain)
     np.testing.assert_array_equal(chain.P_csr.toarray(), STUDENT_P)
     np.testing.assert_array_equal(chain.absorbing(), np.eye(7)[6])
-    dense, _ = random_mdp(5, 3, seed=1)
-    mdp = rl.MDP(np.asarray(dense.P_sa.toarray()).reshape(5, 3, 5), dense.R, 0.9)
+    mdp = rl.MDP(np.asarray(reference.toarray()).reshape(5, 3, 5), dense.R, 0.9)
     assert "P" not in vars(mdp)
-    assert (mdp.P_sa != dense.P_sa).nnz == 0
+    assert mdp.P_sa.shape == (15, 5)
+    assert (mdp.P_sa != reference).nnz == 0
     with pytest.raises(ValueError, match=r"use mdp\.P_sa"):
         mdp.P  # noqa: B018
 
@@ -594,3 +596,20 @@ def test_bad_value_vectors_are_named_V():
         mrp.backup([1.0, 2.0])
     with pytest.raises(ValueError, match=r"^V must have shape \(3,\), got \(2,\)"):
         next(mrp.sweeps([1.0, 2.0]))
+
+
+def test_per_action_sparse_matrices_with_three_actions():
+    P = np.zeros((2, 3, 2))
+    P[:, 0, 0] = P[:, 1, 1] = 1.0
+    P[:, 2] = [0.25, 0.75]
+    mdp = rl.MDP([sp.csr_array(P[:, a]) for a in range(3)], np.zeros((2, 3)), 0.5)
+    np.testing.assert_array_equal(mdp.P, P)
+    with pytest.raises(TypeError, match="^P must hold real numbers"):
+        rl.MDP([sp.csr_array(np.eye(2, dtype=bool))] * 2, np.zeros((2, 2)), 0.5)
+
+
+def test_mrp_states_are_looked_up_by_label():
+    mrp = rl.MRP(STUDENT_P, STUDENT_R, 0.9, STUDENT_STATES)
+    assert mrp.index("Pub") == 4
+    with pytest.raises(ValueError, match="unknown state 'Bar'"):
+        mrp.index("Bar")
