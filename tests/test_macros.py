@@ -67,7 +67,9 @@ def test_every_config_macro_has_a_spelling_and_each_spelling_gives_its_macro():
 def test_the_new_names_shadow_no_mathjax_command():
     # \P (pilcrow) and \S (section sign) are TeX's and redefined on purpose;
     # every other name must be new to MathJax's TeX input.
-    bundle = (ROOT / "node_modules/mathjax/es5/tex-mml-chtml.js").read_text()
+    path = ROOT / "node_modules/mathjax/es5/tex-mml-chtml.js"
+    assert path.exists(), f"{path} is missing: `make web-assets` installs it"
+    bundle = path.read_text()
     for name in set(CONFIG) - {"P", "S"}:
         assert not re.search(r"[,{]" + name + r":", bundle), name
 
