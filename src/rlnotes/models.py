@@ -341,21 +341,32 @@ class MarkovChain(_Stored, _Labelled):
         steps = _checks.positive_int("steps", steps)
         rng = _rng(seed)
         s = self.index(start)
-        absorbing = self.absorbing()
+        absorbing = self.absorbing().tolist()
+        rows = self.__dict__.get("_sample_rows")
+        if rows is None:
+            rows = {}
+            object.__setattr__(self, "_sample_rows", rows)
         path = [s]
-        P = self.__dict__.get("P")
         for _ in range(steps):
             if stop_at_absorbing and absorbing[s]:
                 break
-            if P is not None:
-                s = int(rng.choice(self.n_states, p=P[s]))
-            else:  # the same draw, over the row's support only
-                lo, hi = self._csr.indptr[s], self._csr.indptr[s + 1]
-                s = int(
-                    self._csr.indices[lo + rng.choice(hi - lo, p=self._csr.data[lo:hi])]
-                )
+            row = rows.get(s)
+            if row is None:
+                row = rows[s] = self._sample_row(s)
+            cdf, successors = row
+            s = successors[cdf.searchsorted(rng.random(), side="right")]
             path.append(s)
         return [self.states[i] for i in path]
+
+    def _sample_row(self, s: int) -> tuple[np.ndarray, list]:
+        """Row ``s``'s cumulative distribution over its successors, for
+        :meth:`sample`: the draw of ``rng.choice(S, p=P[s])`` (cumsum, divided by
+        its last entry, one ``rng.random()``, ``searchsorted(side="right")``),
+        numbers for numbers, without choice's per-call checks."""
+        lo, hi = int(self._csr.indptr[s]), int(self._csr.indptr[s + 1])
+        cdf = np.cumsum(self._csr.data[lo:hi])
+        cdf /= cdf[-1]
+        return cdf, self._csr.indices[lo:hi].tolist()
 
     def distribution(self, k: int, start) -> np.ndarray:
         """The distribution over states after ``k`` steps, ``mu P^k``.
