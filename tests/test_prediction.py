@@ -2,6 +2,7 @@
 exact values of dynamic programming."""
 
 import warnings
+from itertools import pairwise
 
 import gymnasium as gym
 import numpy as np
@@ -99,44 +100,27 @@ def test_td_and_mc_converge_to_the_true_values(walk):
 def example_6_2():
     """RMS error over A..E after each episode, averaged over 100 runs (Figure 6.2).
 
-    Run ``k`` uses seed ``k`` for every method, so all see the same episodes.
+    The 100 runs are played side by side from the walk's model (``runs=100``), from
+    the same seed for every method, so all see the same episodes.
     """
     walk = gym.make("rlnotes/RandomWalk-v0")
+    kw = dict(V0=0.5, history=True, runs=100)
+
+    def curve(H):  # (runs, episodes, 7) -> mean RMS error after each episode
+        return np.mean([rms(h) for h in H], axis=0)
+
     curves = {}
     for alpha in (0.05, 0.1, 0.15):
-        curves["TD", alpha] = np.mean(
-            [
-                rms(
-                    td0_prediction(walk, UNIFORM, 100, alpha, 1.0, k, 0.5, history=True)
-                )
-                for k in range(100)
-            ],
-            axis=0,
+        curves["TD", alpha] = curve(
+            td0_prediction(walk, UNIFORM, 100, alpha, 1.0, 0, **kw)
         )
     for alpha in (0.01, 0.02, 0.03, 0.04):
-        curves["MC", alpha] = np.mean(
-            [
-                rms(
-                    mc_prediction(
-                        walk,
-                        UNIFORM,
-                        100,
-                        1.0,
-                        False,
-                        k,
-                        alpha=alpha,
-                        V0=0.5,
-                        history=True,
-                    )
-                )
-                for k in range(100)
-            ],
-            axis=0,
+        curves["MC", alpha] = curve(
+            mc_prediction(walk, UNIFORM, 100, 1.0, False, 0, alpha=alpha, **kw)
         )
     return curves
 
 
-@pytest.mark.timeout(600)  # its fixture runs 1000s of episodes (10 s idle)
 def test_td_beats_mc_on_the_random_walk(example_6_2):
     td = {a: c for (m, a), c in example_6_2.items() if m == "TD"}
     mc = {a: c for (m, a), c in example_6_2.items() if m == "MC"}
@@ -149,11 +133,108 @@ def test_td_beats_mc_on_the_random_walk(example_6_2):
     assert all(0.07 < c[-1] < 0.12 for c in mc.values())
 
 
-@pytest.mark.timeout(600)  # its fixture runs 1000s of episodes (10 s idle)
 def test_errors_start_at_v0s_rms(example_6_2):
     v0_rms = np.sqrt(np.mean((0.5 - TRUE) ** 2))  # 0.2357
     for curve in example_6_2.values():
         assert curve[0] < v0_rms and curve[-1] < curve[0]
+
+
+# -- many runs at once, sampled from the model (runs=) -------------------------------
+def model_episodes(walk, runs, episodes, seed):
+    """The state sequences (S_0 .. S_T) of each run's episodes, as runs= samples."""
+    from rlnotes._episodes import ModelRuns
+
+    source = ModelRuns(walk, UNIFORM, runs, episodes, seed, rl.loop.MAX_STEPS)
+    paths = [[] for _ in range(runs)]
+    for _ in range(episodes):
+        S, _, ok, last = source.arrays(False)
+        for k in range(runs):
+            T = int(ok[:, k].sum())  # every walk episode terminates
+            paths[k].append([*S[:T, k].tolist(), int(last[k])])
+    return paths
+
+
+@pytest.mark.parametrize(
+    "method, args",
+    [
+        (td0_prediction, dict(alpha=0.3, gamma=0.9)),
+        (mc_prediction, dict(gamma=0.9, first_visit=True)),
+        (mc_prediction, dict(gamma=0.9, first_visit=False, alpha=0.2)),
+        (mc_prediction, dict(gamma=1.0, first_visit=False)),
+    ],
+)
+def test_runs_are_the_one_run_estimator_on_the_model_episodes(walk, method, args):
+    # each row of runs= is exactly what one run stepping the env computes from the
+    # same episodes, replayed through the env by their actions
+    H = method(walk, UNIFORM, episodes=6, seed=4, V0=0.5, history=True, runs=5, **args)
+    assert H.shape == (5, 6, 7)
+    paths = model_episodes(walk, 5, 6, 4)
+    for k in range(5):
+        assert all(p[0] == 3 for p in paths[k])  # every episode starts in C
+        actions = [int(b > a) for p in paths[k] for a, b in pairwise(p)]
+        one = method(walk, scripted(actions), episodes=6, V0=0.5, history=True, **args)
+        np.testing.assert_array_equal(H[k], one)
+    V = method(walk, UNIFORM, episodes=6, seed=4, V0=0.5, runs=5, **args)
+    np.testing.assert_array_equal(V, H[:, -1])
+
+
+def test_runs_sample_the_model():
+    # a stochastic MDP with rewards that depend on s': first-visit MC from one
+    # episode per run is unbiased, so the mean over runs is V_pi within 5 s.e.
+    P = np.zeros((3, 2, 3))
+    P[0, 0] = [0.5, 0.3, 0.2]
+    P[0, 1] = [0.0, 0.6, 0.4]
+    P[1, 0] = [0.2, 0.0, 0.8]
+    P[1, 1] = [0.7, 0.1, 0.2]
+    P[2, :, 2] = 1.0
+    reward = np.zeros((3, 2, 3))
+    reward[0, :, 1], reward[1, :, 2], reward[0, 0, 0] = 2.0, 5.0, -1.0
+    R = (P * reward).sum(axis=2)
+    mdp = rl.MDP(P, R, 0.9, terminal=np.array([False, False, True]))
+    env = rl.envs.MDPEnv(mdp, start=0, reward=reward)
+    pi = np.array([[0.3, 0.7], [0.6, 0.4], [0.5, 0.5]])
+    G = mc_prediction(env, pi, 1, 0.9, seed=1, runs=20_000)[:, 0]
+    V = rl.dp.policy_evaluation(mdp, pi)
+    assert abs(G.mean() - V[0]) < 5 * G.std() / np.sqrt(len(G))
+    # TD(0) with small steps over many episodes: every run near V_pi
+    V_td = td0_prediction(env, pi, 400, 0.02, 0.9, seed=2, runs=50)
+    assert np.abs(V_td.mean(axis=0)[:2] - V[:2]).max() < 0.1
+    assert np.all(V_td[:, 2] == 0.0)  # the terminal state entered
+
+
+def test_runs_truncation_and_the_episode_limit_warning(walk):
+    V = mc_prediction(walk, UNIFORM, 10, 1.0, V0=0.5, max_steps=1, seed=0, runs=4)
+    np.testing.assert_array_equal(V, np.full((4, 7), 0.5))  # no complete episode
+    V = td0_prediction(walk, UNIFORM, 1, 0.5, 0.5, V0=0.5, max_steps=1, runs=4)
+    # one step from C to B or D, both at 0.5: V(C) <- 0.5 + 0.5 (0.5 * 0.5 - 0.5)
+    np.testing.assert_array_equal(V[:, 3], np.full(4, 0.375))
+    P = np.array([[[0.0, 1.0]], [[1.0, 0.0]]])  # two states swapping, no terminal
+    env = rl.envs.MDPEnv(rl.MDP(P, np.full((2, 1), -1.0), 0.9))
+    with pytest.warns(rl.loop.EpisodeLimitWarning, match="td0_prediction: 3 of 3"):
+        V = td0_prediction(env, np.ones((2, 1)), 1, 0.1, 0.9, seed=0, runs=3)
+    assert np.all(V < -1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the env's TimeLimit (1000) is no warning
+        mc_prediction(walk, UNIFORM, 3, 1.0, seed=0, runs=2, max_steps=None)
+
+
+def test_runs_bad_input(walk):
+    with pytest.raises(TypeError, match="runs= needs the policy as an"):
+        td0_prediction(walk, scripted([1]), 1, 0.1, 1.0, runs=2)
+    with pytest.raises(TypeError, match="runs= needs an rlnotes MDPEnv"):
+        mc_prediction(gym.make("FrozenLake-v1"), np.full((16, 4), 0.25), 1, 1.0, runs=2)
+    noisy = rl.wrappers.RewardNoise(walk, 0.1)
+    with pytest.raises(TypeError, match="the wrapper RewardNoise may change"):
+        td0_prediction(noisy, UNIFORM, 1, 0.1, 1.0, runs=2)
+    with pytest.raises(ValueError, match="runs must be >= 1"):
+        mc_prediction(walk, UNIFORM, 1, 1.0, runs=0)
+    with pytest.raises(ValueError, match="policy row state 2 sums to 0.9"):
+        mc_prediction(
+            walk, np.vstack([UNIFORM[:2], [0.5, 0.4], UNIFORM[3:]]), 1, 1.0, runs=2
+        )
+    bias = rl.envs.MDPEnv(rl.examples.maximization_bias(3), start="A")
+    with pytest.raises(ValueError, match="plays action 1, not allowed in state 'L'"):
+        td0_prediction(bias, np.full((4, 3), 1 / 3), 1, 0.1, 1.0, runs=2)
 
 
 # -- against dynamic programming ------------------------------------------------------

@@ -171,15 +171,21 @@ def greedy_path(env, agent, max_steps: int = 100, seed: int | None = None) -> li
 
 
 def example_6_2(
-    alphas: dict | None = None, runs: int = 100, episodes: int = 100, V0: float = 0.5
+    alphas: dict | None = None,
+    runs: int = 100,
+    episodes: int = 100,
+    V0: float = 0.5,
+    seed: int = 0,
 ) -> dict[tuple[str, float], np.ndarray]:
     """S&B Example 6.2 (right panel): RMS error of TD(0) and constant-alpha MC.
 
     On the random walk (``rlnotes/RandomWalk-v0``), with the uniform random policy,
     from ``V = V0``: for each method and step size, the RMS error over A..E after
-    0, 1, ..., ``episodes`` episodes, averaged over ``runs`` runs (run ``k`` uses
-    seed ``k``). MC is every-visit (:func:`rlnotes.mc.mc_prediction` with
-    ``first_visit=False``). ``alphas`` defaults to S&B's
+    0, 1, ..., ``episodes`` episodes, averaged over ``runs`` runs. The runs are
+    played side by side from the walk's model (``runs=`` of
+    :func:`rlnotes.td.td0_prediction` and :func:`rlnotes.mc.mc_prediction`), from
+    ``default_rng(seed)``: every method and step size sees the same episodes. MC
+    is every-visit (``first_visit=False``). ``alphas`` defaults to S&B's
     ``{"TD": (0.05, 0.1, 0.15), "MC": (0.01, 0.02, 0.03, 0.04)}``. Returns
     ``{(method, alpha): curve}``, each curve of length ``episodes + 1``.
     """
@@ -197,21 +203,20 @@ def example_6_2(
     mdp = env.unwrapped.mdp
     pi = policies.uniform_policy(mdp)
     true = mdp.mrp(pi).values()[1:6]
-    start = np.full((1, mdp.n_states), V0)
-    kw = dict(V0=V0, history=True)
+    start = np.full((runs, 1, mdp.n_states), V0)
+    kw = dict(V0=V0, history=True, runs=runs)
 
-    def history(method, alpha, seed):
+    def history(method, alpha):  # (runs, episodes, S)
         if method == "TD":
             return td.td0_prediction(env, pi, episodes, alpha, 1.0, seed, **kw)
         return mc.mc_prediction(env, pi, episodes, 1.0, False, seed, alpha=alpha, **kw)
 
-    def rms(H):
-        return np.sqrt(((H[:, 1:6] - true) ** 2).mean(axis=1))
+    def rms(H):  # (runs, episodes + 1): RMS error over A..E
+        return np.sqrt(((H[..., 1:6] - true) ** 2).mean(axis=-1))
 
     return {
-        (method, a): np.mean(
-            [rms(np.vstack([start, history(method, a, k)])) for k in range(runs)],
-            axis=0,
+        (method, a): rms(np.concatenate([start, history(method, a)], axis=1)).mean(
+            axis=0
         )
         for method, values in alphas.items()
         for a in values

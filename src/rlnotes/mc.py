@@ -13,8 +13,8 @@ from collections.abc import Callable
 import numpy as np
 
 from . import _checks
-from .loop import MAX_STEPS, check_max_steps, rollout, warn_truncated
-from .returns import returns
+from ._episodes import ModelRuns, OneRun
+from .loop import MAX_STEPS, check_max_steps, warn_truncated
 
 
 def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
@@ -53,6 +53,18 @@ def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
     return act, V
 
 
+def _source(env, policy, V0, seed, max_steps, runs, episodes):
+    """Where the episodes come from (:mod:`rlnotes._episodes`) and the initial
+    (runs, S) ``V``: the env itself (``runs=None``, one run) or ``runs`` runs
+    sampled from its model."""
+    if runs is None:
+        act, V = _prepare(env, policy, V0, seed)
+        return OneRun(env, act, seed, max_steps), V[None].copy()
+    source = ModelRuns(env, policy, runs, episodes, seed, max_steps)
+    _, V = _prepare(env, policy, V0, seed)
+    return source, np.tile(V, (source.runs, 1))
+
+
 def _check(episodes, gamma, alpha) -> tuple[int, float, float | None]:
     episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
     gamma = _checks.gamma_value(gamma)
@@ -74,6 +86,7 @@ def mc_prediction(
     V0=0.0,
     max_steps: int | None = MAX_STEPS,
     history: bool = False,
+    runs: int | None = None,
 ) -> np.ndarray:
     """Estimate ``V_pi`` of a Discrete-observation ``env`` from sampled episodes.
 
@@ -101,36 +114,67 @@ def mc_prediction(
         says when the default limit cut episodes.
     history
         Return the (episodes, n) array of the estimates after each episode.
+    runs
+        ``None``: one run, stepping ``env``. A number: that many independent runs at
+        once, sampled by numpy from the model of ``env`` (an rlnotes
+        :class:`~rlnotes.envs.MDPEnv`, ``policy`` an (S, A) array), all from one
+        ``numpy.random.default_rng(seed)``; the same estimator, run for run, on
+        other random numbers (:class:`rlnotes._episodes.ModelRuns`).
 
     Returns
     -------
     numpy.ndarray
         ``V`` of length n (or the history; its last row is ``V``). States entered
-        at termination get value 0; unvisited states keep ``V0``.
+        at termination get value 0; unvisited states keep ``V0``. With ``runs``,
+        one more leading axis: (runs, n) or (runs, episodes, n).
     """
     episodes, gamma, alpha = _check(episodes, gamma, alpha)
     max_steps = check_max_steps(max_steps)
-    act, V = _prepare(env, policy, V0, seed)
-    N = np.zeros(len(V), dtype=int)
-    H = np.empty((episodes, len(V)))
-    cut = 0
+    source, V = _source(env, policy, V0, seed, max_steps, runs, episodes)
+    N = np.zeros(V.shape, dtype=int)
+    H = np.empty((V.shape[0], episodes, V.shape[1]))
     for i in range(episodes):
-        episode = list(
-            rollout(env, act, seed=seed if i == 0 else None, max_steps=max_steps)
-        )
-        *_, s1, terminated, truncated = episode[-1]
-        cut += truncated and len(episode) == max_steps
-        if terminated:
-            V[s1] = 0.0
-            G = returns([r for _, _, r, *_ in episode], gamma)
-            seen = set()
-            for (s, *_), g in zip(episode, G, strict=True):
-                s = int(s)
-                if first_visit and s in seen:
-                    continue
-                seen.add(s)
-                N[s] += 1
-                V[s] += (alpha if alpha is not None else 1.0 / N[s]) * (g - V[s])
-        H[i] = V
-    warn_truncated("mc_prediction", cut, episodes, max_steps)
+        states, rewards, ok, last = source.arrays(i == 0)
+        _learn_from_returns(V, N, states, rewards, ok, last, gamma, alpha, first_visit)
+        H[:, i] = V
+    warn_truncated("mc_prediction", source.cut, episodes * V.shape[0], max_steps)
+    if runs is None:
+        return H[0] if history else V[0]
     return H if history else V
+
+
+def _learn_from_returns(V, N, states, rewards, ok, last, gamma, alpha, first_visit):
+    """MC updates of each run's ``V`` from one episode per run.
+
+    ``states``, ``rewards`` (T, runs): ``S_t`` and ``R_{t+1}`` (0 after a run's
+    end); ``ok`` marks the steps of terminated episodes (a truncated one has no
+    returns); ``last`` the state each episode ended in (its value becomes 0).
+    ``G_t = R_{t+1} + gamma G_{t+1}`` backwards, as :func:`rlnotes.returns`;
+    then ``V(S_t) += step (G_t - V(S_t))``, ``step = alpha`` or ``1 / N(S_t)``, in
+    time order for each (run, state): the j-th visits of all of them at once.
+    """
+    runs, n = V.shape
+    done = ok.any(axis=0)
+    V[np.flatnonzero(done), last[done]] = 0.0
+    G = np.zeros(rewards.shape)
+    g = np.zeros(runs)
+    for t in range(len(rewards) - 1, -1, -1):
+        g = rewards[t] + gamma * g
+        G[t] = g
+    t, run = np.nonzero(ok)  # in time order
+    if t.size == 0:
+        return
+    key = run * n + states[t, run]  # an index into V.ravel()
+    order = np.argsort(key, kind="stable")  # by (run, state), in time order
+    key, G = key[order], G[t, run][order]
+    first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    visit = np.arange(len(key)) - np.repeat(first, np.diff(np.r_[first, len(key)]))
+    if first_visit:
+        key, G, visit = key[first], G[first], visit[first]
+    flat_V, flat_N = V.reshape(-1), N.reshape(-1)
+    for j in range(int(visit.max(initial=-1)) + 1):
+        use = visit == j
+        s = key[use]
+        flat_N[s] += 1
+        step = alpha if alpha is not None else 1.0 / flat_N[s]
+        flat_V[s] += step * (G[use] - flat_V[s])

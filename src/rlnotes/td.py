@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from .loop import MAX_STEPS, check_max_steps, rollout, warn_truncated
-from .mc import _check, _prepare
+from .mc import _check, _prepare, _source
 
 
 class _Episodes:
@@ -53,34 +53,40 @@ def td0_prediction(
     *,
     max_steps: int | None = MAX_STEPS,
     history: bool = False,
+    runs: int | None = None,
 ) -> np.ndarray:
     """Estimate ``V_pi`` of a Discrete-observation ``env`` online with TD(0).
 
     ``policy``, ``seed``, ``V0``, ``max_steps`` (default
-    :data:`rlnotes.loop.MAX_STEPS`, with a warning when it cuts episodes) and
-    ``history`` as in :func:`rlnotes.mc.mc_prediction`. A terminal transition
-    does not bootstrap (the state entered gets value 0); a truncated one does,
-    from ``V(s1)``.
+    :data:`rlnotes.loop.MAX_STEPS`, with a warning when it cuts episodes),
+    ``history`` and ``runs`` (many runs at once, sampled from the model) as in
+    :func:`rlnotes.mc.mc_prediction`. A terminal transition does not bootstrap
+    (the state entered gets value 0); a truncated one does, from ``V(s1)``.
 
     Returns
     -------
     numpy.ndarray
         ``V`` of length n, or with ``history=True`` the (episodes, n) estimates after
-        each episode.
+        each episode; with ``runs``, (runs, n) or (runs, episodes, n).
     """
-    run = _Episodes(env, policy, episodes, alpha, gamma, seed, V0, max_steps)
-    alpha, gamma = run.alpha, run.gamma
-    V = run.V.tolist()  # Python floats: the same arithmetic, less overhead per step
-    H = np.empty((run.episodes, len(V)))
-    for i, transitions in enumerate(run):
-        for s, _, r, s1, terminated, _ in transitions:
-            s, s1 = int(s), int(s1)
-            if terminated:
-                V[s1] = 0.0
-            V[s] += alpha * (r + gamma * V[s1] - V[s])
-        H[i] = V
-    warn_truncated("td0_prediction", run.cut, run.episodes, run.max_steps)
-    return H if history else np.array(V)
+    episodes, gamma, alpha = _check(episodes, gamma, alpha)
+    if alpha is None:
+        raise TypeError("alpha must be a real number in (0, 1], got None")
+    max_steps = check_max_steps(max_steps)
+    source, V = _source(env, policy, V0, seed, max_steps, runs, episodes)
+    H = np.empty((V.shape[0], episodes, V.shape[1]))
+    flat = V.reshape(-1)  # a view: source.episode() yields indices into it
+    for i in range(episodes):
+        # scalars for one run on env, arrays over the live runs of the model
+        for s, r, s1, ended in source.episode(i == 0):
+            if ended is not None:
+                flat[ended] = 0.0
+            flat[s] += alpha * (r + gamma * flat[s1] - flat[s])
+        H[:, i] = V
+    warn_truncated("td0_prediction", source.cut, episodes * V.shape[0], max_steps)
+    if runs is None:
+        return H[0] if history else V[0]
+    return H if history else V
 
 
 # --- n-step TD and TD(lambda) prediction (Sutton & Barto 2018, 7.1 and 12.2) --------
