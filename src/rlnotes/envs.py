@@ -102,6 +102,7 @@ them).
 from __future__ import annotations
 
 import bisect
+import functools
 from collections.abc import Hashable
 from numbers import Integral
 
@@ -178,6 +179,13 @@ class MDPEnv(gymnasium.Env):
         self.start.flags.writeable = False
         # Cumulative distributions, normalised so the last entry is exactly 1.
         self._start_cdf = np.cumsum(mu) / mu.sum()
+        # Per-step lookups as Python lists (bisect, list indexing): no numpy call
+        # per step for what a table lookup answers.
+        self._start_rows = self._start_cdf.tolist()
+        self._terminal = mdp.terminal.tolist()
+        self._allowed = mdp.allowed.tolist()
+        self._n_actions = mdp.n_actions
+        self._start_prob = self.start.tolist()
         # Sampling tables, from the CSR rows of P_sa: the cumulative distribution
         # of each row (s, a) over its stored entries, as Python lists for bisect.
         csr = mdp._csr
@@ -196,19 +204,22 @@ class MDPEnv(gymnasium.Env):
     def _observation(self, s: int):
         return int(s)
 
-    def _draw(self, u: float, cdf: np.ndarray) -> int:
-        return int(np.searchsorted(cdf, u, side="right"))
+    def _draw(self, u: float, cdf: list) -> int:
+        return bisect.bisect_right(cdf, u)  # searchsorted(cdf, u, side="right")
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Start an episode: draw ``S_0`` from the start distribution."""
         super().reset(seed=seed)
-        self.s = self._draw(self.np_random.random(), self._start_cdf)
+        self.s = self._draw(self.np_random.random(), self._start_rows)
         self.lastaction = None
         self._done = False
-        return self._observation(self.s), {"prob": float(self.start[self.s])}
+        return self._observation(self.s), {"prob": self._start_prob[self.s]}
 
     def _action(self, action) -> int:
-        if isinstance(action, bool | np.bool_) or not isinstance(action, Integral):
+        if type(action) is int and 0 <= action < self._n_actions:  # the usual case
+            if self._allowed[self.s][action]:
+                return action
+        elif isinstance(action, bool | np.bool_) or not isinstance(action, Integral):
             raise TypeError(
                 f"the action must be an integer index into {self.mdp.actions}, "
                 f"got {action!r}"
@@ -238,7 +249,7 @@ class MDPEnv(gymnasium.Env):
         k = bisect.bisect_right(self._cdf, self.np_random.random(), lo, hi - 1)
         s1 = self._next[k]
         self.s, self.lastaction = s1, a
-        self._done = bool(self.mdp.terminal[s1])
+        self._done = self._terminal[s1]
         info = {"prob": self._prob[k]}
         return self._observation(s1), self._payoff[k], self._done, False, info
 
@@ -342,8 +353,12 @@ class GridWorldEnv(MDPEnv):
     def _observation(self, s: int):
         if self.observation == "index":
             return int(s)
-        r, c = self.mdp.states[s]
-        return (int(r), int(c))
+        return self._cells[s]
+
+    @functools.cached_property
+    def _cells(self) -> list[tuple[int, int]]:
+        """The observation of each state: its ``(row, col)`` as Python ints."""
+        return [(int(r), int(c)) for r, c in self.mdp.states]
 
     def render(self):
         """``"ansi"``: the map as text; ``"rgb_array"``: an (H, W, 3) uint8 image."""
