@@ -64,11 +64,13 @@ def test_mc_es_finds_the_optimum_where_it_matters():
 
 
 def test_mc_es_batch_one_is_per_episode_improvement():
-    a = bj.mc_es(3000, seed=4, batch=1)[3000]
-    b = bj.mc_es(3000, seed=4, batch=1)[3000]
+    # determinism and at least one visit per episode do not depend on the count:
+    # 1000 episodes, one at a time (batch=1 costs ~1 ms per episode)
+    a = bj.mc_es(1000, seed=4, batch=1)[1000]
+    b = bj.mc_es(1000, seed=4, batch=1)[1000]
     for x, y in zip(a, b, strict=True):
         np.testing.assert_array_equal(x, y)
-    assert a[2].sum() >= 3000
+    assert a[2].sum() >= 1000
 
 
 def test_simulator_matches_gymnasium_from_the_deal():

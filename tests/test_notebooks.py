@@ -33,11 +33,12 @@ def small_copy() -> nbformat.NotebookNode:
     return small
 
 
-def nbval(path: Path) -> subprocess.CompletedProcess:
+def nbval(*paths: Path) -> subprocess.CompletedProcess:
     return subprocess.run(
         [sys.executable, "-m", "pytest", "--nbval", "--nbval-current-env"]
-        + ["-p", "no:cacheprovider", "-q", "-p", "no:xdist", str(path)],
-        cwd=path.parent,
+        + ["-p", "no:cacheprovider", "-q", "-rf", "-p", "no:xdist"]
+        + [p.name for p in paths],
+        cwd=paths[0].parent,
         capture_output=True,
         text=True,
         timeout=300,
@@ -46,18 +47,21 @@ def nbval(path: Path) -> subprocess.CompletedProcess:
 
 @pytest.mark.timeout(600)  # two kernels under nbval
 def test_nbval_fails_when_one_stored_output_differs(tmp_path):
+    # one nbval run over two copies: the unchanged one passes every cell, the
+    # changed one fails exactly the cell whose stored output was edited
     nb = small_copy()
     assert len(nb.cells) >= 3 and not nbcheck.problems(nb)
-    path = tmp_path / "small.ipynb"
-    nbformat.write(nb, path)
-    unchanged = nbval(path)
-    assert unchanged.returncode == 0, unchanged.stdout[-2000:]
+    unchanged, changed = tmp_path / "a_unchanged.ipynb", tmp_path / "b_changed.ipynb"
+    nbformat.write(nb, unchanged)
     stream = next(o for o in nb.cells[-1].outputs if o.output_type == "stream")
     stream.text = stream.text.replace("0", "1", 1) if "0" in stream.text else "x"
-    nbformat.write(nb, path)
-    changed = nbval(path)
-    assert changed.returncode == 1, changed.stdout[-2000:]
-    assert "1 failed" in changed.stdout
+    nbformat.write(nb, changed)
+    run = nbval(unchanged, changed)
+    assert run.returncode == 1, run.stdout[-2000:]
+    n = len(nb.cells)
+    assert f"1 failed, {2 * n - 1} passed" in run.stdout, run.stdout[-2000:]
+    failed = [line for line in run.stdout.splitlines() if line.startswith("FAILED")]
+    assert len(failed) == 1 and f"b_changed.ipynb::Cell {n - 1}" in failed[0], failed
 
 
 def test_nbcheck_refuses_a_notebook_stored_without_outputs():
