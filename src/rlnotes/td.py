@@ -75,13 +75,13 @@ def td0_prediction(
     max_steps = check_max_steps(max_steps)
     source, V = _source(env, policy, V0, seed, max_steps, runs, episodes)
     H = np.empty((V.shape[0], episodes, V.shape[1]))
-    flat = V.reshape(-1)  # a view: source.episode() yields indices into it
+    Vs = V.reshape(-1)  # every run's V in one vector (a view); s and s1 index it
     for i in range(episodes):
         # scalars for one run on env, arrays over the live runs of the model
         for s, r, s1, ended in source.episode(i == 0):
-            if ended is not None:
-                flat[ended] = 0.0
-            flat[s] += alpha * (r + gamma * flat[s1] - flat[s])
+            if ended is not None:  # terminal successors: value 0, no bootstrap
+                Vs[ended] = 0.0
+            Vs[s] += alpha * (r + gamma * Vs[s1] - Vs[s])
         H[:, i] = V
     warn_truncated("td0_prediction", source.cut, episodes * V.shape[0], max_steps)
     if runs is None:
