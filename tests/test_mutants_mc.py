@@ -45,15 +45,14 @@ class AlmostOne:
 
 @pytest.mark.parametrize("method", METHODS)
 def test_rows_summing_to_one_within_tolerance_never_draw_out_of_range(
-    method, monkeypatch
+    method, monkeypatch, walk5
 ):
     """A policy row may sum to 1 - 5e-9 (within the check's tolerance); the
     cumulative row is normalised, so a draw near 1 still picks the last action."""
-    walk = gym.make("rlnotes/RandomWalk-v0")
     pi = np.full((7, 2), 0.5)
     pi[:, 1] -= 5e-9  # "right" drawn for u >= 0.5
     monkeypatch.setattr(np.random, "default_rng", lambda seed=None: AlmostOne())
-    V = METHODS[method](walk, pi, 1, V0=0.0, seed=0, max_steps=10)
+    V = METHODS[method](walk5, pi, 1, V0=0.0, seed=0, max_steps=10)
     assert np.isfinite(V).all()  # always right: C, D, E, then +1
 
 
@@ -68,29 +67,22 @@ def test_an_environments_own_time_limit_is_not_warned_about(method):
     assert H.shape == (2, 48)
 
 
-def scripted(actions):
-    it = iter(actions)
-    return lambda s, rng: next(it)
-
-
-def test_mc_prediction_is_first_visit_by_default():
+def test_mc_prediction_is_first_visit_by_default(walk5, scripted):
     """C D C D E R, reward 1 at the end, gamma 1: first-visit averages one return
     per state per episode; every-visit counts C and D twice (the same returns
     here, so the sample mean agrees) but with alpha the two differ."""
-    walk = gym.make("rlnotes/RandomWalk-v0")
     path = [1, 0, 1, 1, 1]
-    default = mc_prediction(walk, scripted(path), 1, 1.0, alpha=0.5)
-    first = mc_prediction(walk, scripted(path), 1, 1.0, True, alpha=0.5)
-    every = mc_prediction(walk, scripted(path), 1, 1.0, False, alpha=0.5)
+    default = mc_prediction(walk5, scripted(path), 1, 1.0, alpha=0.5)
+    first = mc_prediction(walk5, scripted(path), 1, 1.0, True, alpha=0.5)
+    every = mc_prediction(walk5, scripted(path), 1, 1.0, False, alpha=0.5)
     np.testing.assert_array_equal(default, first)
     np.testing.assert_allclose(first[[3, 4, 5]], [0.5, 0.5, 0.5])
     np.testing.assert_allclose(every[[3, 4, 5]], [0.75, 0.75, 0.5])
 
 
 @pytest.mark.parametrize("method", METHODS)
-def test_a_scalar_V0_that_is_not_a_number_is_named(method):
-    walk = gym.make("rlnotes/RandomWalk-v0")
+def test_a_scalar_V0_that_is_not_a_number_is_named(method, walk5):
     with pytest.raises(
         TypeError, match="^V0 must be an array of numbers, got a string"
     ):
-        METHODS[method](walk, np.full((7, 2), 0.5), 1, V0="0.5")
+        METHODS[method](walk5, np.full((7, 2), 0.5), 1, V0="0.5")

@@ -25,16 +25,6 @@ METHODS = {
 }
 
 
-def scripted(actions):
-    it = iter(actions)
-    return lambda s, rng: next(it)
-
-
-@pytest.fixture
-def walk5():
-    return gym.make("rlnotes/RandomWalk-v0")
-
-
 @pytest.fixture(scope="module")
 def forever():
     """Two states swapping for ever: no episode terminates."""
@@ -62,7 +52,7 @@ def test_terminating_episodes_and_an_envs_own_limit_are_not_warned_about(name, w
 
 
 @pytest.mark.parametrize("name", METHODS)
-def test_defaults_V0_zero_and_no_history(name, walk5):
+def test_defaults_V0_zero_and_no_history(name, walk5, scripted):
     """C D E R: A, B and the left terminal are never visited and keep V0 = 0."""
     V = METHODS[name](walk5, scripted([1, 1, 1]), 1)
     assert V.shape == (7,)

@@ -1,6 +1,5 @@
 """n-step TD and TD(lambda) prediction (rlnotes.td) on S&B's random walks."""
 
-import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -33,17 +32,7 @@ def test_random_walk_chain_generalises_example_6_2():
     np.testing.assert_array_equal(five.terminal, original.terminal)
 
 
-def scripted(actions):
-    it = iter(actions)
-    return lambda s, rng: next(it)
-
-
-@pytest.fixture
-def walk5():
-    return gym.make("rlnotes/RandomWalk-v0")
-
-
-def test_n_step_by_hand(walk5):
+def test_n_step_by_hand(walk5, scripted):
     # C D E R from V = 0.5: with n = 2, C's target is 0 + 0 + V(E) = 0.5 and the
     # returns of D and E reach the end: 1
     V = td.n_step_td_prediction(walk5, scripted([1, 1, 1]), 2, 1, 0.1, 1.0, V0=0.5)
@@ -54,7 +43,7 @@ def test_n_step_by_hand(walk5):
     assert V[[3, 4, 5]] == pytest.approx([0.55, 0.55, 0.55])
 
 
-def test_n_step_truncated_bootstraps(walk5):
+def test_n_step_truncated_bootstraps(walk5, scripted):
     # C D E, truncated after 2 steps in E: both returns bootstrap from V(E) = 0.5
     V = td.n_step_td_prediction(
         walk5, scripted([1, 1]), 4, 1, 0.5, 0.9, V0=0.5, max_steps=2
@@ -97,7 +86,7 @@ def test_figure_7_2_intermediate_n_is_best(walk19):
     assert 0.2 < rms[4] < 0.35
 
 
-def test_td_lambda_by_hand(walk5):
+def test_td_lambda_by_hand(walk5, scripted):
     # C D E R from V = 0.5: only the last step has delta = 1 - 0.5; the traces
     # are then (gamma lambda)^2, gamma lambda, 1 for C, D, E
     V = td.td_lambda_prediction(walk5, scripted([1, 1, 1]), 0.5, 1, 0.1, 1.0, V0=0.5)
@@ -106,7 +95,7 @@ def test_td_lambda_by_hand(walk5):
     assert V[[3, 4, 5]] == pytest.approx([0.55, 0.55, 0.55])  # = constant-alpha MC
 
 
-def test_accumulating_and_replacing_traces(walk5):
+def test_accumulating_and_replacing_traces(walk5, scripted):
     # C D C D E R: C and D are visited twice before the only nonzero delta
     path = [1, 0, 1, 1, 1]
     acc = td.td_lambda_prediction(walk5, scripted(path), 1.0, 1, 0.1, 1.0, V0=0.5)
