@@ -15,6 +15,18 @@ from scipy import sparse
 import rlnotes as rl
 from rlnotes import chains
 
+#: The structure functions that take a transition matrix P (tests/test_mutants_chains.py
+#: parametrizes over it too).
+STRUCTURE = [
+    chains.communication_classes,
+    chains.recurrent_classes,
+    chains.class_periods,
+    chains.period,
+    chains.is_irreducible,
+    chains.is_aperiodic,
+    chains.stationary_distributions,
+]
+
 
 def kmr_sequential(N, p, epsilon):
     """QuantEcon's KMR chain (Kandori-Mailath-Rob, sequential moves).
@@ -342,18 +354,7 @@ def test_student_chain_structure():
 # Bad input
 
 
-@pytest.mark.parametrize(
-    "fn",
-    [
-        chains.communication_classes,
-        chains.recurrent_classes,
-        chains.class_periods,
-        chains.period,
-        chains.is_irreducible,
-        chains.is_aperiodic,
-        chains.stationary_distributions,
-    ],
-)
+@pytest.mark.parametrize("fn", STRUCTURE, ids=lambda f: f.__name__)
 def test_bad_matrices_are_refused(fn):
     with pytest.raises(ValueError, match="negative"):
         fn([[1.2, -0.2], [0.0, 1.0]])

@@ -8,16 +8,7 @@ import pytest
 from scipy import sparse
 
 from rlnotes import chains
-
-STRUCTURE = [
-    chains.communication_classes,
-    chains.recurrent_classes,
-    chains.class_periods,
-    chains.period,
-    chains.is_irreducible,
-    chains.is_aperiodic,
-    chains.stationary_distributions,
-]
+from test_chains import STRUCTURE
 
 
 @pytest.mark.parametrize("f", STRUCTURE, ids=lambda f: f.__name__)
