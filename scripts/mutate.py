@@ -3,9 +3,9 @@
 ``make mutate`` runs this. For each module it makes *mutants*, copies of one function
 with one small change (``<`` for ``<=``, ``+`` for ``-``, a constant off by one, a
 condition negated, an assignment of ``None``...), and runs that module's unit tests
-against each. A mutant is *killed* when a test fails (or the run exceeds its time
-limit), and *survives* when every test still passes: then no test checks that
-behaviour. It prints one row per module (mutants, killed, survived, kill %) and every
+against each. A mutant is *killed* when a test fails (or its run takes more than
+4 times the CPU seconds its tests took without it: a hang), and *survives* when
+every test still passes: then no test checks that behaviour. It prints one row per module (mutants, killed, survived, kill %) and every
 survivor, so that a test can be written for it.
 
 How it runs, and why not mutmut: the parent process imports rlnotes and its heavy
@@ -13,7 +13,8 @@ dependencies once; each mutant runs in a forked child, which swaps the mutated
 function's code object in (``func.__code__``, so every reference to the function sees
 it, including ``from x import f`` copies), then runs ``pytest -x`` on the module's
 test files. Nothing is copied or written to disk, the tree is never modified, and a
-mutant costs one pytest collection plus the tests up to the first failure.
+mutant costs the tests up to the first failure: its tests run cheapest first (as
+timed in the baseline run), so that a kill is found early.
 
 Scope: code inside functions and methods, plus module-level ``NAME = number``
 constants. Not mutated: docstrings, f-strings and the message of a ``raise`` (text
@@ -85,6 +86,11 @@ MODULES = {
 }
 DEFAULT = list(MODULES)
 APPLY_ERROR = 99  # exit code of a child that could not install its mutant
+#: A mutant's CPU-time limit: this many times the baseline CPU seconds of the tests
+#: it runs (the factor is _Runner's timeout_factor, 4), and never less than
+#: MIN_CPU_LIMIT. WALL_FACTOR times the limit bounds its wall time too.
+MIN_CPU_LIMIT = 30.0
+WALL_FACTOR = 10.0
 
 PYTEST_ARGS = ["-q", "-p", "no:cacheprovider", "-o", "addopts="]
 
@@ -113,6 +119,7 @@ class Mutant:
     key: str = ""
     status: str = ""
     tests: list = None
+    cpu_limit: float = 0.0
 
     def describe(self) -> str:
         where = f"{self.module}.py:{self.line} {self.qualname}"
@@ -481,7 +488,8 @@ def _instrument(module: str, hits: set) -> None:
 
 def _coverage(items, selected, out: str) -> bool:
     """Baseline (in a child): run every item once and write, per item index, the
-    ``module:function`` names of the selected modules it calls."""
+    ``module:function`` names of the selected modules it calls and the CPU seconds
+    it took (setup included)."""
     hits: set = set()
     for module in selected:
         _instrument(module, hits)
@@ -490,13 +498,51 @@ def _coverage(items, selected, out: str) -> bool:
 
     for item, nextitem in zip(items, [*items[1:], None], strict=True):
         hits.clear()
+        cpu = time.process_time()
         reports = runtestprotocol(item, log=False, nextitem=nextitem)
         if any(r.failed for r in reports):
             print(f"baseline failure: {item.nodeid}", file=sys.__stderr__)
             return False
-        calls.append(sorted(hits))
+        calls.append({"calls": sorted(hits), "cpu": time.process_time() - cpu})
     Path(out).write_text(json.dumps(calls))
     return True
+
+
+def _shared_fixtures(item) -> set:
+    """Names of the fixtures of ``item`` wider than function scope."""
+    info = getattr(item, "_fixtureinfo", None)
+    if info is None:
+        return set()
+    return {
+        name
+        for name, defs in info.name2fixturedefs.items()
+        if defs and defs[-1].scope != "function"
+    }
+
+
+def _order(tests: list, seconds: dict) -> list:
+    """The order in which a mutant's tests run: cheapest first, so that a kill (the
+    first failure) costs little. A test file's items stay together, since pytest
+    keeps a module-scoped fixture only while consecutive items come from its module;
+    items sharing such a fixture form one unit, costed with its setup (the baseline
+    seconds of the item that built it). Units by cost within a file, files by cost."""
+    files: dict = {}
+    for item in tests:
+        files.setdefault(item.path, []).append(item)
+    ordered = []
+    for group in files.values():
+        units: list[tuple[set, list]] = []  # (fixture names, items)
+        for item in group:
+            names, members = _shared_fixtures(item), [item]
+            for unit in [u for u in units if u[0] & names]:
+                units.remove(unit)
+                names, members = names | unit[0], unit[1] + members
+            units.append((names, members))
+        costs = [(sum(seconds[i] for i in u), u) for _, u in units]
+        costs.sort(key=lambda c: c[0])  # stable: equal costs keep file order
+        ordered.append([i for _, u in costs for i in sorted(u, key=group.index)])
+    ordered.sort(key=lambda g: sum(seconds[i] for i in g))
+    return [item for g in ordered for item in g]
 
 
 class _Runner:
@@ -519,9 +565,9 @@ class _Runner:
                 self.failed = "the tests fail without any mutant; fix them first"
                 return True
             calls = json.loads(Path(out).read_text())
+        cost = {item: c["cpu"] for item, c in zip(items, calls, strict=True)}
         baseline = time.monotonic() - start
         print(f"  baseline: {len(items)} tests, {baseline:.0f} s", file=sys.stderr)
-        limit = max(30.0, self.factor * baseline)
         equivalent = _equivalent()
         for module in self.selected:
             t0 = time.monotonic()
@@ -535,16 +581,23 @@ class _Runner:
                     m.status = "equivalent"
                     continue
                 name = f"{module}:{m.qualname}"
-                m.tests = [
-                    item
-                    for item, hit in zip(items, calls, strict=True)
-                    if item.path.name in files and (m.top is None or name in hit)
-                ]
+                m.tests = _order(
+                    [
+                        item
+                        for item, hit in zip(items, calls, strict=True)
+                        if item.path.name in files
+                        and (m.top is None or name in hit["calls"])
+                    ],
+                    cost,
+                )
                 if m.tests:
+                    m.cpu_limit = max(
+                        MIN_CPU_LIMIT, self.factor * sum(cost[i] for i in m.tests)
+                    )
                     queue.append(m)
                 else:
                     m.status = "survived"  # no test even calls it
-            self._run(queue, limit)
+            self._run(queue)
             counts = {
                 s: sum(m.status == s for m in todo)
                 for s in ("killed", "timeout", "survived", "equivalent")
@@ -563,7 +616,12 @@ class _Runner:
                     print(f"    survived: {m.describe()}", file=sys.stderr, flush=True)
         return True
 
-    def _run(self, queue, limit):
+    def _run(self, queue):
+        """Run the mutants ``self.jobs`` at a time. A child is stopped (a timeout,
+        counted as a kill) when its CPU time passes its limit, or, as a backstop
+        for a child that hangs without computing, its wall time passes
+        ``WALL_FACTOR`` times that: CPU time, unlike wall time, does not grow with
+        the load other processes put on the machine."""
         running: dict[int, tuple[Mutant, float]] = {}
         while queue or running:
             while queue and len(running) < self.jobs:
@@ -573,9 +631,12 @@ class _Runner:
             time.sleep(0.01)
             for pid, (m, t0) in list(running.items()):
                 done, status = os.waitpid(pid, os.WNOHANG)
-                if done == 0 and time.monotonic() - t0 <= limit:
-                    continue  # still running
                 if done == 0:
+                    wall = time.monotonic() - t0
+                    if wall <= WALL_FACTOR * m.cpu_limit and (
+                        wall <= m.cpu_limit or _cpu_seconds(pid) <= m.cpu_limit
+                    ):
+                        continue  # still running, within its limits
                     os.kill(pid, signal.SIGKILL)
                     os.waitpid(pid, 0)
                     m.status = "timeout"
@@ -587,6 +648,16 @@ class _Runner:
                 del running[pid]
                 if self.progress:
                     print(f"    {m.status}: {m.key}", file=sys.stderr, flush=True)
+
+
+def _cpu_seconds(pid: int) -> float:
+    """User plus system CPU seconds of process ``pid`` so far (Linux /proc)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return 0.0  # it has just ended: waitpid reports it next round
+    fields = stat[stat.rindex(")") + 2 :].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def _apply_and_run(m: Mutant) -> bool:
