@@ -68,7 +68,7 @@ MODULES = {
         "test_mutants_td.py",
     ],
     "chains": ["test_chains.py", "test_models.py", "test_mutants_chains.py"],
-    "agents": ["test_agents.py", "test_behaviour.py"],
+    "agents": ["test_agents.py", "test_behaviour.py", "test_mutants_agents.py"],
     "loop": ["test_loop.py", "test_behaviour.py", "test_mutants_loop.py"],
     "models": [
         "test_models.py",
