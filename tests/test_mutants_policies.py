@@ -56,3 +56,15 @@ def test_deterministic_policy_refuses_a_string_of_the_right_length():
     np.testing.assert_array_equal(
         rl.deterministic_policy(mdp, ["x", "y"]), [[1, 0], [0, 1]]
     )
+
+
+@pytest.mark.parametrize("best", [1.0, -0.25, 1e6])
+def test_a_value_exactly_at_the_tie_tolerance_is_a_tie(best):
+    """Ties are values within 1e-9 relative of the best, the boundary included:
+    Q = best - tolerance (the float the check computes) is greedy too."""
+    mdp = two_state_mdp()
+    tolerance = 1e-9 * max(1.0, abs(best))
+    Q = np.array([[best, best - tolerance], [0.0, 0.0]])
+    np.testing.assert_array_equal(greedy_actions(mdp, Q)[0], [True, True])
+    Q[0, 1] = np.nextafter(best - tolerance, -np.inf)  # one float further: not a tie
+    np.testing.assert_array_equal(greedy_actions(mdp, Q)[0], [True, False])
