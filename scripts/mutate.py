@@ -5,8 +5,9 @@ with one small change (``<`` for ``<=``, ``+`` for ``-``, a constant off by one,
 condition negated, an assignment of ``None``...), and runs that module's unit tests
 against each. A mutant is *killed* when a test fails (or its run takes more than
 4 times the CPU seconds its tests took without it: a hang), and *survives* when
-every test still passes: then no test checks that behaviour. It prints one row per module (mutants, killed, survived, kill %) and every
-survivor, so that a test can be written for it.
+every test still passes: then no test checks that behaviour. It prints one row per
+module (mutants, killed, survived, kill %) and every survivor, so that a test can
+be written for it.
 
 How it runs, and why not mutmut: the parent process imports rlnotes and its heavy
 dependencies once; each mutant runs in a forked child, which swaps the mutated
