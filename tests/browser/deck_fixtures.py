@@ -76,8 +76,33 @@ def walk_with_arrow(page) -> list[int]:
     """Press → from slide 1 until it stops moving; the slide index after each press.
 
     One key press per step (that is what proves → works) and one read after it.
+    While it walks, only the current slide's content is laid out: each step
+    otherwise lays out the slides reveal keeps ready around it (two thirds of
+    a walk's time), and where → goes does not depend on them.
     """
     page.evaluate("Reveal.configure({transition: 'none'}); Reveal.slide(0, 0, 0)")
+    page.evaluate(_WALK_STYLE_JS, True)
+    try:
+        return _walk(page)
+    finally:
+        page.evaluate(_WALK_STYLE_JS, False)
+
+
+#: Add (true) or remove (false) the style that leaves the content of every
+#: slide but the current one out of layout.
+_WALK_STYLE_JS = """(on) => {
+  const old = document.getElementById("rlnotes-walk-style");
+  if (old) old.remove();
+  if (!on) return;
+  const style = document.createElement("style");
+  style.id = "rlnotes-walk-style";
+  style.textContent =
+    ".reveal .slides section:not(.present) > * { display: none !important; }";
+  document.head.appendChild(style);
+}"""
+
+
+def _walk(page) -> list[int]:
     page.locator(".reveal").focus()
     presses = page.evaluate(
         "Reveal.getTotalSlides()"
@@ -101,31 +126,76 @@ def space_advances(page) -> bool:
     return page.evaluate("Reveal.getSlidePastCount()") == 1
 
 
-#: axe-core on the whole deck; rules that cannot report a failing impact are off.
+#: Rules whose matcher or check passes every element not visible on screen
+#: (colorContrastMatches/colorContrastEvaluate and linkInTextBlockMatches in
+#: axe-core): on the whole deck they can only fail on the shown slide, which
+#: the run on the shown slide checks.
+_ON_SCREEN_ONLY = ["color-contrast", "color-contrast-enhanced", "link-in-text-block"]
+
+#: axe-core on a deck at its current slide, as one run on the whole document
+#: would check it, in two runs that cost a tenth of it: axe rebuilds its tree
+#: of the whole document on every run (9 s on a 115-slide deck), though all
+#: but the shown slide are hidden and skipped by nearly every rule.
+#: 1. The rules that look at hidden elements too (``excludeHidden: false``,
+#:    e.g. duplicate-id-aria, aria-hidden-focus) on the whole deck, when
+#:    ``whole`` is true (``run_axe``: on the first and the last slide checked).
+#: 2. Every rule on the shown slide and the deck's chrome (controls, progress
+#:    bar, slide number, the deck links) with the other slides taken out of
+#:    the document for the run (and put back in place after it), so the slide
+#:    is checked in its real layout, colour contrast included.
+#: Rules that can never report a failing impact are off in both.
 _DECK_AXE_JS = (
-    """async (impacts) => {
+    """async ([impacts, whole]) => {
   const off = """
     + AXE_UNREPORTABLE_JS
     + """(impacts);
-  const r = await axe.run(document, {resultTypes: ["violations"], preload: false,
-    rules: Object.fromEntries(off.map((id) => [id, {enabled: false}]))});
-  return r.violations.filter((v) => impacts.includes(v.impact))
+  const onScreenOnly = """
+    + repr(_ON_SCREEN_ONLY).replace("'", '"')
+    + """;
+  const failing = (result) => result.violations
+    .filter((v) => impacts.includes(v.impact))
     .map((v) => ({id: v.id, impact: v.impact,
                   nodes: v.nodes.slice(0, 3).map((x) => x.target.join(" "))}));
+  const hidden = axe._audit.rules.filter((r) => r.excludeHidden === false
+      && r.enabled !== false && !off.includes(r.id) && !onScreenOnly.includes(r.id))
+    .map((r) => r.id);
+  const deck = whole ? failing(await axe.run(document, {resultTypes: ["violations"],
+    preload: false, runOnly: {type: "rule", values: hidden}})) : [];
+  const shown = Reveal.getCurrentSlide();
+  const parked = Reveal.getSlides().filter((s) => s !== shown)
+    .map((s) => [s, s.parentNode, s.nextSibling]);
+  parked.forEach(([s]) => s.remove());
+  let alone;
+  try {
+    alone = await axe.run(document, {resultTypes: ["violations"], preload: false,
+      rules: Object.fromEntries(off.map((id) => [id, {enabled: false}]))});
+  } finally {
+    parked.reverse().forEach(([s, parent, next]) => parent.insertBefore(s, next));
+  }
+  return [...deck, ...failing(alone)];
 }"""
 )
 
 
 def run_axe(page, slides: list[int]) -> list[dict]:
-    """Serious and critical axe-core violations on each of ``slides`` (0-based)."""
-    page.add_script_tag(path=str(AXE))
+    """Serious and critical axe-core violations on each of ``slides`` (0-based).
+
+    Each is ``{id, impact, nodes, slide}`` (``slide`` 1-based). axe-core is
+    injected once per page. The rules that check hidden elements run on the
+    whole deck at the first and the last of ``slides``: every other slide is
+    hidden then, each in the state reveal gives every slide it does not show
+    (``hidden``, ``aria-hidden``), before the shown one and after it.
+    """
+    if not page.evaluate("typeof window.axe !== 'undefined'"):
+        page.add_script_tag(path=str(AXE))
     found = []
-    for n in slides:
+    for i, n in enumerate(slides):
         page.evaluate(
             f"(() => {{ const i = Reveal.getIndices(Reveal.getSlides()[{n}]);"
             " Reveal.slide(i.h, i.v, 99); })()"
         )
-        result = page.evaluate(_DECK_AXE_JS, list(AXE_FAILING))
+        whole = i in {0, len(slides) - 1}
+        result = page.evaluate(_DECK_AXE_JS, [list(AXE_FAILING), whole])
         found += [dict(v, slide=n + 1) for v in result]
     return found
 

@@ -24,6 +24,7 @@ from deck_fixtures import (  # noqa: F401 (deck_visit, file_visit are fixtures)
     deck_visit,
     file_visit,
     report_missing_figure_text,
+    run_axe,
 )
 
 import browser
@@ -217,6 +218,45 @@ def test_speaker_notes_on_slides(deck_visit):  # noqa: F811
         ".reveal .slides aside.notes", "els => els.map(e => e.textContent.trim())"
     )
     assert all(asides) and not any("Speaker notes" in a[:20] for a in asides)
+
+
+#: Two faults planted on a loaded deck, and taking them out again: on slide
+#: ``shown`` a span of #ddd text on white (1.4:1, under WCAG AA's 4.5:1); on
+#: slide ``hidden`` an image map's link area without a text alternative.
+PLANT_JS = """([shown, hidden, on]) => {
+  document.querySelectorAll(".rlnotes-planted").forEach((el) => el.remove());
+  if (!on) return;
+  const slides = Reveal.getSlides();
+  slides[shown].insertAdjacentHTML("beforeend", '<p class="rlnotes-planted">'
+    + '<span style="color: #ddd; background: #fff">Low contrast</span></p>');
+  slides[hidden].insertAdjacentHTML("beforeend", '<p class="rlnotes-planted">'
+    + '<map name="rlnotes-planted"><area href="#" shape="rect" coords="0,0,9,9">'
+    + '</map></p>');
+}"""
+
+
+@pytest.mark.parametrize("deck_visit", CHAPTER_5, indirect=True, ids=["05"])
+def test_axe_finds_faults_planted_on_a_later_slide_and_a_hidden_one(deck_visit):  # noqa: F811
+    """The deck's axe runs can fail: contrast on slide 10, an image map on 30.
+
+    The low-contrast text is found on slide 10 when it is shown (in its real
+    layout), not on slide 1; the area without alt text on slide 30, never
+    shown, by the whole-deck run of the rules that check hidden elements.
+    """
+    page = deck_visit.page
+    assert deck_visit.survey["total"] > 30
+    page.evaluate(PLANT_JS, [9, 29, True])
+    try:
+        found = run_axe(page, [0, 9])
+    finally:
+        page.evaluate(PLANT_JS, [9, 29, False])
+    assert page.locator(".rlnotes-planted").count() == 0
+    by_slide = {(v["id"], v["slide"]) for v in found}
+    assert ("color-contrast", 10) in by_slide, found
+    assert ("color-contrast", 1) not in by_slide, found
+    assert ("area-alt", 1) in by_slide, found
+    assert ("area-alt", 10) in by_slide, found
+    assert len(found) == 3, found
 
 
 @pytest.mark.parametrize("deck_visit", CHAPTER_5, indirect=True, ids=["05"])
