@@ -76,33 +76,8 @@ def walk_with_arrow(page) -> list[int]:
     """Press → from slide 1 until it stops moving; the slide index after each press.
 
     One key press per step (that is what proves → works) and one read after it.
-    While it walks, only the current slide's content is laid out: each step
-    otherwise lays out the slides reveal keeps ready around it (two thirds of
-    a walk's time), and where → goes does not depend on them.
     """
     page.evaluate("Reveal.configure({transition: 'none'}); Reveal.slide(0, 0, 0)")
-    page.evaluate(_WALK_STYLE_JS, True)
-    try:
-        return _walk(page)
-    finally:
-        page.evaluate(_WALK_STYLE_JS, False)
-
-
-#: Add (true) or remove (false) the style that leaves the content of every
-#: slide but the current one out of layout.
-_WALK_STYLE_JS = """(on) => {
-  const old = document.getElementById("rlnotes-walk-style");
-  if (old) old.remove();
-  if (!on) return;
-  const style = document.createElement("style");
-  style.id = "rlnotes-walk-style";
-  style.textContent =
-    ".reveal .slides section:not(.present) > * { display: none !important; }";
-  document.head.appendChild(style);
-}"""
-
-
-def _walk(page) -> list[int]:
     page.locator(".reveal").focus()
     presses = page.evaluate(
         "Reveal.getTotalSlides()"
@@ -137,7 +112,7 @@ _ON_SCREEN_ONLY = ["color-contrast", "color-contrast-enhanced", "link-in-text-bl
 #: of the whole document on every run (9 s on a 115-slide deck), though all
 #: but the shown slide are hidden and skipped by nearly every rule.
 #: 1. The rules that look at hidden elements too (``excludeHidden: false``,
-#:    e.g. duplicate-id-aria, aria-hidden-focus) on the whole deck, when
+#:    e.g. aria-hidden-focus, area-alt) on the whole deck, when
 #:    ``whole`` is true (``run_axe``: on the first and the last slide checked).
 #: 2. Every rule on the shown slide and the deck's chrome (controls, progress
 #:    bar, slide number, the deck links) with the other slides taken out of
