@@ -175,12 +175,14 @@ nbval: $(STAMP)
 # Every page and deck in headless Chromium with the network cut off (needs
 # the built book). Skipped with a message when /usr/bin/chromium is missing,
 # unless RLNOTES_REQUIRE_BROWSER=1 (as in .ci/run). Screenshots go to
-# $(BUILD)/screenshots/. Two workers, one test file each (the book's pages on
-# one, the decks on the other), each with one browser for its whole session:
+# $(BUILD)/screenshots/. Two workers, each with one browser for its whole
+# session, sharing the work by page load (--dist loadgroup, groups set in
+# tests/browser/conftest.py): the book's pages are one group, each deck one
+# (its http and file:// loads), so the decks fill in around the book.
 # BROWSER_JOBS=1 runs them in one process.
 BROWSER_JOBS ?= 2
 browser: $(STAMP)
-	$(BIN)/pytest -n $(BROWSER_JOBS) --dist loadfile --timeout=600 tests/browser
+	$(BIN)/pytest -n $(BROWSER_JOBS) --dist loadgroup --timeout=600 tests/browser
 
 ## Presenting live ----------------------------------------------------------
 

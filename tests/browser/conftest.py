@@ -170,3 +170,23 @@ def toc_pages() -> list[str]:
 
 def toc_decks() -> list[slides.Deck]:
     return slides.decks(ROOT)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Group the tests for ``--dist loadgroup`` (``make browser``): one group per
+    page load that tests share.
+
+    Every test of a deck (its http and file:// visits) is in that deck's group,
+    so each deck is loaded once per scheme on one worker and the decks spread
+    over the workers; the book's pages share one cache of page reports
+    (``test_book.report``), so they are one group. The rest go where there is
+    room.
+    """
+    for item in items:
+        callspec = getattr(item, "callspec", None)
+        params = callspec.params if callspec else {}
+        deck = params.get("deck_visit") or params.get("file_visit")
+        if deck is not None:
+            item.add_marker(pytest.mark.xdist_group(f"deck-{deck.name}"))
+        elif item.path.name == "test_book.py" and "report" in item.fixturenames:
+            item.add_marker(pytest.mark.xdist_group("book"))
