@@ -179,8 +179,9 @@ def pytest_collection_modifyitems(config, items):
     Every test of a deck (its http and file:// visits) is in that deck's group,
     so each deck is loaded once per scheme on one worker and the decks spread
     over the workers; the book's pages share one cache of page reports
-    (``test_book.report``), so they are one group. The rest go where there is
-    room.
+    (``test_book.report``), so its tests are one group per scheme (most read
+    the http reports, some of every chapter; only the file:// checks read the
+    file:// ones). The rest go where there is room.
     """
     for item in items:
         callspec = getattr(item, "callspec", None)
@@ -189,4 +190,5 @@ def pytest_collection_modifyitems(config, items):
         if deck is not None:
             item.add_marker(pytest.mark.xdist_group(f"deck-{deck.name}"))
         elif item.path.name == "test_book.py" and "report" in item.fixturenames:
-            item.add_marker(pytest.mark.xdist_group("book"))
+            scheme = params.get("scheme", "http")
+            item.add_marker(pytest.mark.xdist_group(f"book-{scheme}"))
