@@ -178,10 +178,10 @@ def pytest_collection_modifyitems(config, items):
 
     Every test of a deck (its http and file:// visits) is in that deck's group,
     so each deck is loaded once per scheme on one worker and the decks spread
-    over the workers; the book's pages share one cache of page reports
-    (``test_book.report``), so its tests are one group per scheme (most read
-    the http reports, some of every chapter; only the file:// checks read the
-    file:// ones). The rest go where there is room.
+    over the workers. The book's page reports (``test_book.report``) are
+    cached per worker, so a test of one page is in its page's group
+    (``book_group``); the few that read several pages' reports mark their
+    group themselves. The rest go where there is room.
     """
     for item in items:
         callspec = getattr(item, "callspec", None)
@@ -189,6 +189,30 @@ def pytest_collection_modifyitems(config, items):
         deck = params.get("deck_visit") or params.get("file_visit")
         if deck is not None:
             item.add_marker(pytest.mark.xdist_group(f"deck-{deck.name}"))
-        elif item.path.name == "test_book.py" and "report" in item.fixturenames:
-            scheme = params.get("scheme", "http")
-            item.add_marker(pytest.mark.xdist_group(f"book-{scheme}"))
+        elif (
+            item.path.name == "test_book.py"
+            and "report" in item.fixturenames
+            and not item.get_closest_marker("xdist_group")
+            and "page" in params
+        ):
+            item.add_marker(
+                pytest.mark.xdist_group(
+                    book_group(params["page"], params.get("scheme"))
+                )
+            )
+
+
+#: Pages of the book whose reports the tests measure, in a fixed order.
+BOOK_PAGES = [*toc_pages(), "index.html", "search.html"]
+
+
+def book_group(page: str, scheme: str | None = "http") -> str:
+    """The xdist group of a book page's tests: the http pages alternate in
+    ``BOOK_PAGES`` order between two groups (the chapters' weights, long and
+    short, then split about evenly), the file:// checks are a third.
+    """
+    if page not in BOOK_PAGES:
+        raise ValueError(f"{page!r} is not one of the book pages {BOOK_PAGES}")
+    if scheme == "file":
+        return "book-file"
+    return f"book-http-{BOOK_PAGES.index(page) % 2}"

@@ -30,7 +30,16 @@ from checks import (
     is_file_path,
     label_numbers,
 )
-from conftest import HTML, ROOT, SCHEMES, SCREENSHOTS, open_visit, toc_decks, toc_pages
+from conftest import (
+    HTML,
+    ROOT,
+    SCHEMES,
+    SCREENSHOTS,
+    book_group,
+    open_visit,
+    toc_decks,
+    toc_pages,
+)
 
 sys.path.insert(0, str(ROOT / "scripts"))
 
@@ -206,9 +215,10 @@ def test_page_is_self_sufficient(report, page, scheme):
     assert r.raw_tex == [], f"{page}: raw TeX visible"
 
 
-def test_chapters_have_equations_typeset(report):
-    typeset = {page: report(page).math["typeset"] for page in CHAPTERS}
-    assert all(n > 0 for n in typeset.values()), typeset
+@pytest.mark.parametrize("page", CHAPTERS)
+def test_chapters_have_equations_typeset(report, page):
+    typeset = report(page).math["typeset"]
+    assert typeset > 0, f"{page}: {typeset} equations typeset"
 
 
 # ---- Navigation, search, reader features -----------------------------------
@@ -309,6 +319,7 @@ def test_launch_and_repository_buttons_from_one_url(report, page):
     assert all("rlnotes" not in h or h.startswith(REPOSITORY) for h in other), other
 
 
+@pytest.mark.xdist_group(book_group("index.html"))
 def test_index_links_to_the_downloads(report):
     links = report("index.html").facts["links"]
     page = toc_pages()[0]
@@ -402,17 +413,27 @@ def _figure_cells(page: str) -> dict[str, dict]:
     return cells
 
 
+#: The chapters of one xdist group (conftest.book_group): one of them shows an
+#: SVG figure (so some chapter does), read from the reports that group measures.
+SVG_GROUP = book_group(CHAPTERS[1])
+SVG_CHAPTERS = [page for page in CHAPTERS if book_group(page) == SVG_GROUP]
+
+
+@pytest.mark.xdist_group(SVG_GROUP)
 def test_a_figure_svg_is_visible(report):
     shown = [
         (page, f)
-        for page in CHAPTERS
+        for page in SVG_CHAPTERS
         for f in report(page).figures
         if f["src"].endswith(".svg") and f["width"] > 50 and f["height"] > 50
     ]
-    assert shown, "no chapter shows an SVG figure"
-    broken = [(p, f["src"]) for page in CHAPTERS for f in report(page).figures
-              if not f["loaded"] for p in [page]]  # fmt: skip
-    assert broken == [], f"figures that did not load: {broken}"
+    assert shown, f"none of {SVG_CHAPTERS} shows an SVG figure"
+
+
+@pytest.mark.parametrize("page", CHAPTERS)
+def test_figures_load(report, page):
+    broken = [f["src"] for f in report(page).figures if not f["loaded"]]
+    assert broken == [], f"{page}: figures that did not load: {broken}"
 
 
 #: Sphinx's smartquotes: what the book prints for the ASCII of the metadata.
@@ -528,9 +549,15 @@ def test_axe_finds_no_serious_violations(report, page):
     assert not low, f"{page}: code colours under 4.5:1:\n{_lines(low)}"
 
 
+#: The chapter whose Q-learning equation is shot at both widths.
+CHAPTER_07 = next(page for page in CHAPTERS if "07_" in page)
+
+
+@pytest.mark.xdist_group(book_group(CHAPTER_07))
 def test_screenshots(report):
-    for page in CHAPTERS:
-        report(page)
+    # every other chapter's screenshots are taken when its report is measured
+    # (test_page_is_self_sufficient measures every page)
+    report(CHAPTER_07)
     for name in ("book-07-qlearning-1366.png", "book-07-qlearning-390.png"):
         path = SCREENSHOTS / name
         assert path.is_file() and path.stat().st_size > 10_000, path
