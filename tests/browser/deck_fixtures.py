@@ -118,7 +118,9 @@ _ON_SCREEN_ONLY = ["color-contrast", "color-contrast-enhanced", "link-in-text-bl
 #:    bar, slide number, the deck links) with the other slides taken out of
 #:    the document for the run (and put back in place after it), so the slide
 #:    is checked in its real layout, colour contrast included.
-#: Rules that can never report a failing impact are off in both.
+#: Rules that can never report a failing impact are off in both. Both run once
+#: the page's finite animations (fragments fading in) have ended: a full run
+#: used to start seconds later anyway, while axe built its tree.
 _DECK_AXE_JS = (
     """async ([impacts, whole]) => {
   const off = """
@@ -127,6 +129,11 @@ _DECK_AXE_JS = (
   const onScreenOnly = """
     + repr(_ON_SCREEN_ONLY).replace("'", '"')
     + """;
+  // the shown slide's fragments fade in (a CSS transition): judge the colours
+  // they end at, not a frame of the fade
+  await Promise.all(document.getAnimations()
+    .filter((a) => a.effect.getTiming().iterations !== Infinity)
+    .map((a) => a.finished.catch(() => null)));
   const failing = (result) => result.violations
     .filter((v) => impacts.includes(v.impact))
     .map((v) => ({id: v.id, impact: v.impact,
