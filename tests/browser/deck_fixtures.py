@@ -17,9 +17,9 @@ from pathlib import Path
 
 import pytest
 from checks import AXE_FAILING, AXE_UNREPORTABLE_JS, RAW_TEX_JS
-from conftest import HTML, ROOT, TIMEOUT_MS, VIEWPORT, toc_decks
 
 import browser
+from conftest import HTML, ROOT, TIMEOUT_MS, VIEWPORT, toc_decks
 
 SURVEY_JS = (Path(__file__).parent / "deck_survey.js").read_text(encoding="utf-8")
 AXE = ROOT / "node_modules" / "axe-core" / "axe.min.js"

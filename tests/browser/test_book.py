@@ -30,6 +30,7 @@ from checks import (
     is_file_path,
     label_numbers,
 )
+
 from conftest import (
     HTML,
     ROOT,

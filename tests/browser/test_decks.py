@@ -15,7 +15,6 @@ import nbformat
 import numbering
 import pytest
 import slides
-from conftest import HTML, SCREENSHOTS, TIMEOUT_MS, VIEWPORT
 from deck_fixtures import (  # noqa: F401 (deck_visit, file_visit are fixtures)
     DECKS,
     MIN_BODY,
@@ -28,6 +27,7 @@ from deck_fixtures import (  # noqa: F401 (deck_visit, file_visit are fixtures)
 )
 
 import browser
+from conftest import HTML, SCREENSHOTS, TIMEOUT_MS, VIEWPORT
 
 CHAPTER_5 = [next((d for d in DECKS if d.chapter == 5), DECKS[0])]
 CHAPTER_4 = [next((d for d in DECKS if d.chapter == 4), DECKS[0])]

@@ -20,6 +20,7 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+
 from conftest import ROOT, SCREENSHOTS
 
 sys.path.insert(0, str(ROOT / "scripts"))

@@ -6,6 +6,7 @@ import myst_slides as ms
 import nbformat
 import numbering
 import pytest
+
 from conftest import ROOT
 
 BIB = ROOT / "references.bib"
