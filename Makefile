@@ -211,7 +211,9 @@ bench: $(STAMP) $(BENCH_STAMP)
 
 # How many small code changes (mutants) the unit tests catch, per core module:
 # scripts/mutate.py forks one child per mutant and runs only the tests that call
-# the mutated function. Equivalent mutants, with reasons, are listed in
+# the mutated function, cheapest first, with a CPU-time limit (a mutant that
+# loops is stopped after 4x its tests' baseline CPU, at least 30 s). Equivalent
+# mutants, with reasons, are listed in
 # scripts/mutate_equivalent.txt. MUTATE_MODULES=policies,dp runs some modules only.
 MUTATE_MODULES ?=
 MUTATE_JOBS ?= 2
