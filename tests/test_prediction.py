@@ -228,12 +228,14 @@ def test_runs_bad_input(walk):
         td0_prediction(noisy, UNIFORM, 1, 0.1, 1.0, runs=2)
     with pytest.raises(ValueError, match="runs must be >= 1"):
         mc_prediction(walk, UNIFORM, 1, 1.0, runs=0)
-    with pytest.raises(ValueError, match="policy row state 2 sums to 0.9"):
+    with pytest.raises(ValueError, match="policy row 'B' sums to 0.9"):
         mc_prediction(
             walk, np.vstack([UNIFORM[:2], [0.5, 0.4], UNIFORM[3:]]), 1, 1.0, runs=2
         )
     bias = rl.envs.MDPEnv(rl.examples.maximization_bias(3), start="A")
-    with pytest.raises(ValueError, match="plays action 1, not allowed in state 'L'"):
+    with pytest.raises(
+        ValueError, match="to action 1, which is not allowed in state 'L'"
+    ):
         td0_prediction(bias, np.full((4, 3), 1 / 3), 1, 0.1, 1.0, runs=2)
 
 

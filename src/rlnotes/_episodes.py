@@ -25,6 +25,7 @@ import gymnasium
 import numpy as np
 
 from . import _checks
+from .policies import check_policy
 
 #: Wrappers that do not change what an MDPEnv samples (TimeLimit sets the limit).
 _NEUTRAL = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
@@ -117,14 +118,7 @@ class ModelRuns:
             )
         mdp = base.mdp
         S, A = mdp.n_states, mdp.n_actions
-        pi = _checks.real_array("policy", pi, (S, A))
-        forbidden = (pi > 0) & ~mdp.allowed
-        if forbidden.any():
-            s, a = np.argwhere(forbidden)[0]
-            raise ValueError(
-                f"the policy plays action {mdp.actions[a]!r}, not allowed in state "
-                f"{mdp.states[s]!r}"
-            )
+        pi = check_policy(mdp, pi)
         cumulative = np.cumsum(pi, axis=1)
         self.pi_cdf = cumulative / cumulative[:, -1:]
         self.user_max_steps, self.cut, self._queue = max_steps, 0, deque()
