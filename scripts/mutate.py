@@ -67,6 +67,15 @@ MODULES = {
         "test_mutants_mc.py",
         "test_nstep.py",
         "test_mutants_td.py",
+        "test_mutants_episodes.py",
+    ],
+    # _episodes: the TD(0) and MC updates and the runs= sampler behind mc and td.
+    "_episodes": [
+        "test_prediction.py",
+        "test_behaviour.py",
+        "test_mutants_mc.py",
+        "test_mutants_td.py",
+        "test_mutants_episodes.py",
     ],
     "chains": ["test_chains.py", "test_models.py", "test_mutants_chains.py"],
     "agents": ["test_agents.py", "test_behaviour.py", "test_mutants_agents.py"],
