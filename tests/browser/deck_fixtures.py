@@ -71,11 +71,28 @@ _WALK_STATE = (
     " Reveal.isLastSlide() && !Reveal.availableFragments().next]"
 )
 
+#: The rest of the walk inside the page: ``presses`` more → keydowns sent to
+#: the document (where reveal listens), the slide index read after each, until
+#: → has nowhere left to go. One round trip instead of two per press: reveal
+#: itself needs ~55 ms a step on a 120-slide deck, Playwright's press and read
+#: as much again.
+_WALK_REST_JS = """(presses) => {
+  const seen = [];
+  const atEnd = () => Reveal.isLastSlide() && !Reveal.availableFragments().next;
+  for (let i = 0; i < presses && !atEnd(); i++) {
+    document.dispatchEvent(new KeyboardEvent("keydown",
+      {key: "ArrowRight", code: "ArrowRight", keyCode: 39, which: 39, bubbles: true}));
+    seen.push(Reveal.getSlidePastCount());
+  }
+  return seen;
+}"""
+
 
 def walk_with_arrow(page) -> list[int]:
     """Press → from slide 1 until it stops moving; the slide index after each press.
 
-    One key press per step (that is what proves → works) and one read after it.
+    The first press is a real key press on the focused deck (that proves → reaches
+    reveal); the others are the same keydown sent to the document from the page.
     """
     page.evaluate("Reveal.configure({transition: 'none'}); Reveal.slide(0, 0, 0)")
     page.locator(".reveal").focus()
@@ -85,12 +102,13 @@ def walk_with_arrow(page) -> list[int]:
     )
     past, at_end = page.evaluate(_WALK_STATE)
     seen = [past]
-    for _ in range(presses):
-        if at_end:
-            break
-        page.keyboard.press("ArrowRight")
-        past, at_end = page.evaluate(_WALK_STATE)
-        seen.append(past)
+    if at_end:
+        return seen
+    page.keyboard.press("ArrowRight")
+    past, at_end = page.evaluate(_WALK_STATE)
+    seen.append(past)
+    if not at_end:
+        seen += page.evaluate(_WALK_REST_JS, presses - 1)
     return seen
 
 
@@ -119,8 +137,9 @@ _ON_SCREEN_ONLY = ["color-contrast", "color-contrast-enhanced", "link-in-text-bl
 #:    the document for the run (and put back in place after it), so the slide
 #:    is checked in its real layout, colour contrast included.
 #: Rules that can never report a failing impact are off in both. Both run once
-#: the page's finite animations (fragments fading in) have ended: a full run
-#: used to start seconds later anyway, while axe built its tree.
+#: the slides' finite animations (fragments fading in) have ended: a full run
+#: used to start seconds later anyway, while axe built its tree. Not the
+#: controls' ones: reveal bounces the → arrow 50 times (100 s) on slide 1.
 _DECK_AXE_JS = (
     """async ([impacts, whole]) => {
   const off = """
@@ -130,9 +149,12 @@ _DECK_AXE_JS = (
     + repr(_ON_SCREEN_ONLY).replace("'", '"')
     + """;
   // the shown slide's fragments fade in (a CSS transition): judge the colours
-  // they end at, not a frame of the fade
+  // they end at, not a frame of the fade. Only the slides' own animations:
+  // reveal's hint on the → control (bounce-right) runs 50 x 2 s.
+  const slides = document.querySelector(".reveal .slides");
   await Promise.all(document.getAnimations()
-    .filter((a) => a.effect.getTiming().iterations !== Infinity)
+    .filter((a) => a.effect.getTiming().iterations !== Infinity
+      && a.effect.target && slides.contains(a.effect.target))
     .map((a) => a.finished.catch(() => null)));
   const failing = (result) => result.violations
     .filter((v) => impacts.includes(v.impact))
