@@ -908,15 +908,8 @@ def chains():
 
 # Every structure function checks P as a transition matrix, not only the ones that
 # solve for a distribution: a graph read off a non-stochastic P would be wrong too.
-STRUCTURE = (
-    "communication_classes",
-    "recurrent_classes",
-    "class_periods",
-    "period",
-    "is_irreducible",
-    "is_aperiodic",
-    "stationary_distributions",
-)
+from rlnotes.chains import STRUCTURE  # noqa: E402
+
 bad_chain_P = {  # built inside each call, like the fixtures above
     "non-square": lambda: [[0.5, 0.5]],
     "not stochastic": lambda: [[0.5, 0.2], [0, 1]],

@@ -17,15 +17,7 @@ from rlnotes import chains
 
 #: The structure functions that take a transition matrix P (tests/test_mutants_chains.py
 #: parametrizes over it too).
-STRUCTURE = [
-    chains.communication_classes,
-    chains.recurrent_classes,
-    chains.class_periods,
-    chains.period,
-    chains.is_irreducible,
-    chains.is_aperiodic,
-    chains.stationary_distributions,
-]
+STRUCTURE = [getattr(chains, name) for name in chains.STRUCTURE]
 
 
 def kmr_sequential(N, p, epsilon):

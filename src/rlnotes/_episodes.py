@@ -25,7 +25,7 @@ import gymnasium
 import numpy as np
 
 from . import _checks
-from .policies import check_policy
+from .policies import check_policy, cumulative
 
 #: Wrappers that do not change what an MDPEnv samples (TimeLimit sets the limit).
 _NEUTRAL = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
@@ -118,9 +118,7 @@ class ModelRuns:
             )
         mdp = base.mdp
         S, A = mdp.n_states, mdp.n_actions
-        pi = check_policy(mdp, pi)
-        cumulative = np.cumsum(pi, axis=1)
-        self.pi_cdf = cumulative / cumulative[:, -1:]
+        self.pi_cdf = cumulative(check_policy(mdp, pi))
         self.user_max_steps, self.cut, self._queue = max_steps, 0, deque()
         self._left, self._steps, self._rows = episodes, 0, 0
         limits = [m for m in (max_steps, limit) if m is not None]

@@ -30,16 +30,19 @@ import numpy as np
 
 from . import _checks
 
-__all__ = [
+#: The structure functions: each takes a transition matrix P and checks it
+#: (the tests and scripts/badinput.py iterate over this one list).
+STRUCTURE = (
     "communication_classes",
     "recurrent_classes",
     "class_periods",
     "period",
     "is_irreducible",
     "is_aperiodic",
-    "gth_solve",
     "stationary_distributions",
-]
+)
+
+__all__ = [*STRUCTURE, "gth_solve"]
 
 
 def _square(P, name: str = "P"):

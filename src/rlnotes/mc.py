@@ -15,6 +15,7 @@ import numpy as np
 from . import _checks
 from ._episodes import ModelRuns, OneRun
 from .loop import MAX_STEPS, check_max_steps, warn_truncated
+from .policies import cumulative
 
 
 def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
@@ -39,9 +40,7 @@ def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
     else:
         pi = _checks.real_array("policy", policy, (n_states, n_actions))
         _checks.stochastic_rows("policy", pi, lambda i: f"state {i[0]}")
-        cumulative = np.cumsum(pi, axis=1)
-        cumulative /= cumulative[:, -1:]
-        rows = cumulative.tolist()  # bisect on lists: searchsorted(side="right")
+        rows = cumulative(pi).tolist()  # bisect on lists: searchsorted(side="right")
 
         def act(s):
             return bisect_right(rows[s], rng.random())

@@ -39,6 +39,17 @@ def check_policy(mdp: MDP, policy) -> np.ndarray:
     return pi
 
 
+def cumulative(pi: np.ndarray) -> np.ndarray:
+    """Each row of a checked policy ``pi`` summed up, its last entry exactly 1.
+
+    Sampling an action is then one bisection of a uniform draw into the row (the
+    one-run and the ``runs=`` episode samplers both use it).
+    """
+    rows = np.cumsum(pi, axis=1)
+    rows /= rows[:, -1:]
+    return rows
+
+
 def _readonly(pi: np.ndarray) -> np.ndarray:
     pi.flags.writeable = False
     return pi
