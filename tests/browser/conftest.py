@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import functools
 import http.server
+import os
 import posixpath
 import re
 import sys
 import threading
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -33,6 +35,9 @@ VIEWPORT = {"width": 1280, "height": 720}
 SCHEMES = ("http", "file")
 #: Playwright timeout per action on a page (ms).
 TIMEOUT_MS = 120_000
+#: When this test run started (the controller's clock, passed on to the xdist
+#: workers): screenshot checks refuse files older than that, left by an earlier run.
+SESSION_START = float(os.environ.setdefault("RLNOTES_TEST_START", str(time.time())))
 
 
 @dataclass

@@ -36,6 +36,7 @@ from conftest import (
     ROOT,
     SCHEMES,
     SCREENSHOTS,
+    SESSION_START,
     book_group,
     open_visit,
     toc_decks,
@@ -50,6 +51,17 @@ from sphinx_offline import chapter_number  # noqa: E402
 
 PAGES = [*toc_pages(), "index.html", "search.html"]
 CHAPTERS = [f"{deck.docname}.html" for deck in toc_decks()]
+#: The chapter whose Q-learning equation and two figures are shot.
+CHAPTER_07 = next(page for page in CHAPTERS if "07_" in page)
+#: Screenshots of chapter 7's figures: a figure with its caption (the first one
+#: that is not a diagram) and the backup diagrams of SARSA, Q-learning and
+#: Expected SARSA.
+FIGURE_SHOTS = {
+    "book-figure-caption.png": (
+        "article figure:not([id*='backup']):has(figcaption):has(img)"
+    ),
+    "book-backup-diagram.png": "article figure[id*='backup']:has(img)",
+}
 DECKS = {f"{deck.docname}.html": deck for deck in toc_decks()}
 DESKTOP = {"width": 1366, "height": 768}
 PHONE = {"width": 390, "height": 844}
@@ -155,15 +167,12 @@ def _measure(chrome, server, page_name: str, scheme: str) -> Report:
             _screenshot(
                 page, "book-07-qlearning-1366.png", "#equation-eq-07-q-learning"
             )
-        captioned = page.locator("article figure:has(figcaption):has(img)")
-        caption_shot = SCREENSHOTS / "book-figure-caption.png"
-        if captioned.count() and not caption_shot.exists():
-            captioned.first.scroll_into_view_if_needed()
-            captioned.first.screenshot(path=str(caption_shot))
-        backup = page.locator("article figure[id*='backup']:has(img)")
-        if backup.count():
-            backup.first.scroll_into_view_if_needed()
-            backup.first.screenshot(path=str(SCREENSHOTS / "book-backup-diagram.png"))
+        if page_name == CHAPTER_07:  # its figures: one chapter, the same every run
+            for name, selector in FIGURE_SHOTS.items():
+                figure = page.locator(selector).first
+                if figure.count():
+                    figure.scroll_into_view_if_needed()
+                    figure.screenshot(path=str(SCREENSHOTS / name))
         page.set_viewport_size(PHONE)
         page.evaluate(
             "new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))"
@@ -550,18 +559,17 @@ def test_axe_finds_no_serious_violations(report, page):
     assert not low, f"{page}: code colours under 4.5:1:\n{_lines(low)}"
 
 
-#: The chapter whose Q-learning equation is shot at both widths.
-CHAPTER_07 = next(page for page in CHAPTERS if "07_" in page)
-
-
 @pytest.mark.xdist_group(book_group(CHAPTER_07))
 def test_screenshots(report):
     # every other chapter's screenshots are taken when its report is measured
-    # (test_page_is_self_sufficient measures every page)
+    # (test_page_is_self_sufficient measures every page); these are chapter 7's,
+    # taken in this run (a file left by an earlier run does not count)
     report(CHAPTER_07)
-    for name in ("book-07-qlearning-1366.png", "book-07-qlearning-390.png"):
+    names = ["book-07-qlearning-1366.png", "book-07-qlearning-390.png", *FIGURE_SHOTS]
+    for name in names:
         path = SCREENSHOTS / name
         assert path.is_file() and path.stat().st_size > 10_000, path
+        assert path.stat().st_mtime >= SESSION_START, f"{path}: from an earlier run"
 
 
 def test_label_numbers_reads_what_sphinx_prints():
