@@ -93,6 +93,41 @@ def test_greedy_path():
     # a Q table of zeros goes up (index 0) into the wall until the step limit
     stuck = rl.agents.QLearningAgent(0.5, 0.95, n_actions=4, epsilon=0.0)
     assert helpers.greedy_path(maze, stuck, max_steps=5) == [(0, 0)] * 6
+    # a DP policy as a callable act(s) walks the same shortest path
+    dp_act = lambda s: int(np.argmax(optimum.policy[mdp.index(s)]))  # noqa: E731
+    assert helpers.greedy_path(maze, dp_act) == path
+    with pytest.raises(TypeError, match="Q table or be a callable"):
+        helpers.greedy_path(maze, object())
+
+
+def test_greedy_episode_transitions():
+    maze = gym.make("rlnotes/Maze-5x5-v0")
+    mdp = maze.unwrapped.mdp
+    optimum = rl.dp.value_iteration(mdp)
+    agent = rl.agents.QLearningAgent(0.5, 0.95, n_actions=4, epsilon=0.5, seed=0)
+    for s, state in enumerate(mdp.states):
+        agent.Q[state] = optimum.Q[s]
+    before = {s: q.copy() for s, q in agent.Q.items()}
+    rng_state = agent.rng.bit_generator.state
+    episode = helpers.greedy_episode(maze, agent)
+    # greedy in Q although epsilon = 0.5: no exploration, and nothing learned or drawn
+    assert [t.a for t in episode] == [
+        int(np.argmax(optimum.Q[mdp.index(t.s)])) for t in episode
+    ]
+    assert len(agent.Q) == len(before)
+    assert all(np.array_equal(agent.Q[s], q) for s, q in before.items())
+    assert agent.rng.bit_generator.state == rng_state
+    # the transitions chain, end at the goal, and their states are greedy_path's
+    assert all(a.s1 == b.s for a, b in zip(episode[:-1], episode[1:], strict=True))
+    assert episode[-1].terminated and not any(t.terminated for t in episode[:-1])
+    assert episode[-1].s1 == (4, 4) and [t.r for t in episode] == [-0.1] * 7 + [1.0]
+    path = helpers.greedy_path(maze, agent)
+    assert [t.s for t in episode] + [episode[-1].s1] == path
+    # ties go to the lowest index: equal Q rows act 0 (up), cut at max_steps
+    stuck = rl.agents.QLearningAgent(0.5, 0.95, n_actions=4, epsilon=0.0, seed=3)
+    cut = helpers.greedy_episode(maze, stuck, max_steps=3)
+    assert [t.a for t in cut] == [0, 0, 0]
+    assert cut[-1].truncated and not cut[-1].terminated
 
 
 def test_example_6_2_reproduces_chapter_6():

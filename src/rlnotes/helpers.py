@@ -5,7 +5,8 @@
   of bin indices, so that tabular agents can use it.
 - :func:`sample_episodes` and :func:`mc_estimates`: episodes of a policy and the
   empirical means ``V(s)`` and ``Q(s, a)`` of the returns that follow.
-- :func:`greedy_path`: the states visited acting greedily in an agent's ``Q``.
+- :func:`greedy_episode` and :func:`greedy_path`: the transitions and the states of
+  one episode acting greedily in an agent's ``Q`` (or with a given policy).
 - :func:`example_6_2`: S&B Example 6.2's comparison of TD(0) and constant-alpha MC on
   the random walk (RMS error against episodes, for several step sizes).
 """
@@ -24,6 +25,7 @@ __all__ = [
     "Discretizer",
     "RandomAgent",
     "example_6_2",
+    "greedy_episode",
     "greedy_path",
     "mc_estimates",
     "sample_episodes",
@@ -150,24 +152,38 @@ def mc_estimates(
     return sum_v / np.maximum(n_v, 1), sum_q / np.maximum(n_q, 1)
 
 
-def greedy_path(env, agent, max_steps: int = 100, seed: int | None = None) -> list:
-    """The states visited from ``env.reset(seed=seed)`` acting greedily in ``agent.Q``.
+def greedy_episode(
+    env, agent, max_steps: int = 100, seed: int | None = None
+) -> list[Transition]:
+    """One episode from ``env.reset(seed=seed)`` acting greedily: its transitions.
 
-    ``argmax_a Q(s, a)`` with ties to the lowest index, no exploration and no
-    learning; the list ends with the state the episode ended in (or the state
-    reached after ``max_steps`` steps), so it has one more entry than steps.
+    ``agent`` is an object with a ``Q`` table (it acts by ``argmax_a Q(s, a)``, ties
+    to the lowest index, with no exploration and no learning, so the agent is left
+    unchanged) or a callable ``act(s)``, e.g. the greedy action of a DP policy. The
+    episode ends when it terminates or after ``max_steps`` steps (truncated).
     """
-    if not hasattr(agent, "Q"):
-        raise TypeError(f"agent must have a Q table, got {agent!r}")
-    path, step = [], None
-    for step in rollout(
-        env,
-        lambda s: int(np.argmax(agent.Q.peek(s))),
-        seed=seed,
-        max_steps=max_steps,
-    ):
-        path.append(step.s)
-    return path + [step.s1]
+    if callable(agent) and not hasattr(agent, "Q"):
+        act = agent
+    elif hasattr(agent, "Q"):
+
+        def act(s):
+            return int(np.argmax(agent.Q.peek(s)))
+
+    else:
+        raise TypeError(
+            f"agent must have a Q table or be a callable act(s), got {agent!r}"
+        )
+    return list(rollout(env, act, seed=seed, max_steps=max_steps))
+
+
+def greedy_path(env, agent, max_steps: int = 100, seed: int | None = None) -> list:
+    """The states visited in :func:`greedy_episode` (same arguments).
+
+    The list ends with the state the episode ended in (or the state reached after
+    ``max_steps`` steps), so it has one more entry than steps.
+    """
+    steps = greedy_episode(env, agent, max_steps, seed)
+    return [step.s for step in steps] + [steps[-1].s1]
 
 
 def example_6_2(
