@@ -87,6 +87,171 @@ def test_simulator_matches_gymnasium_from_the_deal():
         assert abs(np.mean(gym_rewards == r) - p_sim) < 4 * se
 
 
+def _gymnasium_on_cards(env, cards, actions, monkeypatch):
+    """Play ``Blackjack-v1`` (sab) dealing ``cards`` (one row per episode) through
+    the module's ``draw_card``; ``actions(i, obs, k)`` is the k-th decision's action
+    of episode ``i``. Returns per episode: the decision states (flat index), the
+    rewards and terminations of every step, and the number of cards used."""
+    from gymnasium.envs.toy_text import blackjack as gym_bj
+
+    row, used = [None], [0]
+
+    def draw_card(np_random):
+        card = int(row[0][used[0]])
+        used[0] += 1
+        return card
+
+    monkeypatch.setattr(gym_bj, "draw_card", draw_card)
+    out = []
+    for i, cards_i in enumerate(cards):
+        row[0], used[0] = cards_i, 0
+        obs, _ = env.reset()
+        states, rewards, terminations, terminated = [], [], [], False
+        while not terminated:
+            total, up, usable = obs
+            if total < 12:  # the player always hits below 12: not a decision
+                a = bj.HIT
+            else:
+                states.append(100 * int(usable) + 10 * (total - 12) + up - 1)
+                a = actions(i, obs, len(states) - 1)
+            obs, r, terminated, truncated, _ = env.step(a)
+            assert not truncated
+            rewards.append(r)
+            terminations.append(terminated)
+        out.append((states, rewards, terminations, used[0]))
+    return out
+
+
+def _per_episode(ep, values):
+    """The simulator's flat decisions (ordered by round) split by episode."""
+    order = np.argsort(ep, kind="stable")
+    return np.split(values[order], np.flatnonzero(np.diff(ep[order])) + 1)
+
+
+def _first_decisions(ep, s):
+    """Each episode's first decision state (the simulator orders by round)."""
+    _, first = np.unique(ep, return_index=True)
+    return s[first]
+
+
+@pytest.mark.parametrize("policy", ["stick-on-20", "stick-on-17", "random", "uniform"])
+def test_simulator_deals_like_gymnasium_card_for_card(policy, monkeypatch):
+    """The same cards through Blackjack-v1 (sab=True) and the simulator: the same
+    decision states, actions, rewards and ends, deal by deal."""
+    n, rng = 4000, np.random.default_rng(11)
+    cards = np.minimum(rng.integers(1, 14, (n, 40)), 10)  # the infinite deck
+    env = gymnasium.make("Blackjack-v1", sab=True).unwrapped
+    env.reset(seed=0)
+    if policy == "uniform":  # act at random: the simulator's epsilon = 1 branch
+        pi = bj.stick_on(20).ravel()
+        ep, s, a, reward = bj._simulate(
+            np.random.default_rng(5), pi, n, epsilon=np.ones(n), cards=cards
+        )
+    else:
+        pi = {
+            "stick-on-20": bj.stick_on(20),
+            "stick-on-17": bj.stick_on(17),
+            "random": rng.integers(0, 2, bj.SHAPE),  # a random deterministic policy
+        }[policy]
+        ep, s, a, reward = bj.play(pi, n, cards=cards)
+    assert np.array_equal(np.unique(ep), np.arange(n))  # every deal has a decision
+    states = _per_episode(ep, s)
+    acts = _per_episode(ep, a)
+    if policy == "uniform":
+        assert 0.45 < a.mean() < 0.55
+
+        def choose(i, obs, k):
+            return int(acts[i][k])  # replay the simulator's random actions
+    else:
+        flat = np.asarray(pi).ravel()
+
+        def choose(i, obs, k):
+            total, up, usable = obs
+            return int(flat[100 * int(usable) + 10 * (total - 12) + up - 1])
+
+    played = _gymnasium_on_cards(env, cards, choose, monkeypatch)
+    decisions = 0
+    for i, (g_states, g_rewards, g_ends, g_used) in enumerate(played):
+        assert g_states == states[i].tolist(), i
+        decisions += len(g_states)
+        assert g_rewards[-1] == reward[i], i
+        assert all(r == 0 for r in g_rewards[:-1])  # blackjack pays at the end only
+        assert g_ends == [False] * (len(g_ends) - 1) + [True]
+        if policy != "uniform":
+            assert acts[i].tolist() == [int(pi.ravel()[x]) for x in g_states]
+        assert g_used <= cards.shape[1]
+    assert decisions == len(s)
+    # every outcome occurs, and the deals exercise naturals, busts and dealer draws
+    assert set(np.unique(reward)) == {-1.0, 0.0, 1.0}
+    assert sum(g[3] > 4 for g in played) > n / 2
+
+
+def _start_distribution():
+    """P(first decision state) from the deal, by enumeration: the player's two
+    cards, then hits below 12; the dealer's card independent. Shape (2, 10, 10)."""
+    p_card = {c: (4 if c == 10 else 1) / 13 for c in range(1, 11)}
+    player = np.zeros((2, 10))
+
+    def hit_until_12(hand, ace, p):
+        value = hand + 10 if ace and hand <= 11 else hand
+        if value >= 12:
+            player[int(ace and hand <= 11), value - 12] += p
+            return
+        for c, q in p_card.items():
+            hit_until_12(hand + c, ace or c == 1, p * q)
+
+    for c0, p0 in p_card.items():
+        for c1, p1 in p_card.items():
+            hit_until_12(c0 + c1, c0 == 1 or c1 == 1, p0 * p1)
+    dealer = np.array([p_card[d] for d in range(1, 11)])
+    return player[:, :, None] * dealer
+
+
+def test_starting_states_are_distributed_alike():
+    """The first decision state from the deal: gymnasium's own draws and the
+    simulator's against the exact distribution (chi-square, 199 dof)."""
+    from scipy import stats
+
+    expected = _start_distribution()
+    assert expected.sum() == pytest.approx(1.0)
+    assert expected.min() > 0  # every one of the 200 states can start an episode
+    env = gymnasium.make("Blackjack-v1", sab=True).unwrapped
+    env.reset(seed=21)
+    n_gym, gym_counts = 10_000, np.zeros(bj.SHAPE)
+    for _ in range(n_gym):
+        (total, up, usable), _ = env.reset()
+        while total < 12:
+            (total, up, usable), *_ = env.step(bj.HIT)
+        gym_counts[int(usable), total - 12, up - 1] += 1
+    ep, s, _, _ = bj.play(bj.stick_on(20), 200_000, seed=8)
+    first = _first_decisions(ep, s)
+    sim_counts = np.bincount(first, minlength=200).reshape(bj.SHAPE)
+    for counts in (gym_counts, sim_counts):
+        n = counts.sum()
+        chi2 = ((counts - n * expected) ** 2 / (n * expected)).sum()
+        assert stats.chi2.sf(chi2, 199) > 1e-3, chi2
+    # and the two samples against each other: a two-sample chi-square
+    table = np.stack([gym_counts.ravel(), sim_counts.ravel()])
+    assert stats.chi2_contingency(table).pvalue > 1e-3
+
+
+def test_play_cards_seam_checks_its_input():
+    pi = bj.stick_on(20)
+    with pytest.raises(ValueError, match="cards must be integers"):
+        bj.play(pi, 3, cards=np.full((2, 30), 5))  # one row short
+    with pytest.raises(ValueError, match="cards must be integers"):
+        bj.play(pi, 2, cards=np.full((2, 30), 11))
+    with pytest.raises(ValueError, match="more than its 4 cards"):
+        bj.play(pi, 2, cards=np.full((2, 4), 2))  # 2 + 2 < 12: the player must hit
+    # fixed deals: dealer 10 + 7, player 10 + 9; sticking on 19 wins, and
+    # stick-on-20 hits, drawing the fifth card (a 3 busts)
+    ep, s, a, reward = bj.play(bj.stick_on(19), 1, cards=[[10, 7, 10, 9]])
+    assert s.tolist() == [10 * (19 - 12) + 9] and a.tolist() == [bj.STICK]
+    assert reward.tolist() == [1.0]
+    ep, s, a, reward = bj.play(pi, 1, cards=[[10, 7, 10, 9, 3]])
+    assert a.tolist() == [bj.HIT] and reward.tolist() == [-1.0]
+
+
 def test_gymnasium_exploring_start_matches_exact_q():
     env = gymnasium.make("Blackjack-v1", sab=True).unwrapped
     env.reset(seed=5)
@@ -101,9 +266,10 @@ def test_gymnasium_exploring_start_matches_exact_q():
 
 def test_naturals_are_dealt_and_paid():
     ep, s, a, reward = bj.play(bj.stick_on(20), 100_000, seed=2)
-    first = np.r_[True, ep[1:] != ep[:-1]]
+    first = _first_decisions(ep, s)
+    assert len(first) == 100_000
     natural_state = 100 + 90  # usable ace, 21, any dealer card
-    at_21 = (s[first] >= natural_state) & (s[first] < natural_state + 10)
+    at_21 = (first >= natural_state) & (first < natural_state + 10)
     assert 0.03 < at_21.mean() < 0.06  # P(natural) = 2 * 1/13 * 4/13 = 0.047
     assert set(np.unique(reward)) == {-1.0, 0.0, 1.0}
 

@@ -19,6 +19,11 @@ batch at once; the tests check it against gymnasium's episodes
 (:func:`gymnasium_episode`, which also realises exploring starts by setting the
 environment's hands) and against :func:`exact`, the infinite-deck game solved by
 dynamic programming: the values of a policy, or the optimal ones.
+
+The seam for those tests: ``play(..., cards=...)`` deals each episode its own given
+sequence of cards instead of drawing them, in gymnasium's order (the dealer's two
+cards, the player's two, then every card drawn, the player's before the dealer's),
+so the same cards can be fed to ``Blackjack-v1`` and compared deal by deal.
 """
 
 from __future__ import annotations
@@ -80,7 +85,45 @@ def _draw(rng, n: int) -> np.ndarray:
     return np.minimum(rng.integers(1, 14, n), 10)
 
 
-def _simulate(rng, pi: np.ndarray, n: int, starts=None, epsilon=None):
+def _card_source(rng, n: int, cards):
+    """``draw(episodes) -> cards``: one card for each of the episodes (indices).
+
+    Without ``cards``, from the infinite deck with ``rng``; with ``cards`` (shape
+    ``(n, k)``, values 1 .. 10), episode ``i`` gets the next unused card of row
+    ``i``.
+    """
+    if cards is None:
+        return lambda episodes: _draw(rng, len(episodes))
+    cards = np.asarray(cards)
+    if (
+        cards.ndim != 2
+        or cards.shape[0] != n
+        or not np.issubdtype(cards.dtype, np.integer)
+        or cards.size == 0
+        or cards.min() < 1
+        or cards.max() > 10
+    ):
+        raise ValueError(
+            f"cards must be integers 1 .. 10 of shape ({n}, k), one row per "
+            f"episode, got shape {cards.shape} of {cards.dtype}"
+        )
+    used = np.zeros(n, dtype=int)
+
+    def draw(episodes):
+        episodes = np.asarray(episodes)
+        if episodes.size and used[episodes].max() >= cards.shape[1]:
+            raise ValueError(
+                f"an episode needs more than its {cards.shape[1]} cards: pass more "
+                "columns"
+            )
+        out = cards[episodes, used[episodes]]
+        used[episodes] += 1
+        return out
+
+    return draw
+
+
+def _simulate(rng, pi: np.ndarray, n: int, starts=None, epsilon=None, cards=None):
     """``n`` episodes at once under the flat policy ``pi`` (200 actions).
 
     ``epsilon`` (one per episode): act at random with that probability instead,
@@ -88,17 +131,19 @@ def _simulate(rng, pi: np.ndarray, n: int, starts=None, epsilon=None):
 
     ``starts``: ``None`` deals the cards (naturals included); otherwise rows
     ``(usable ace, sum, dealer card, first action)``, exploring starts whose hand is
-    not a natural. Returns the decisions as flat arrays ``(episode, state, action)``
+    not a natural. ``cards``: see :func:`_card_source` (``rng`` then only drives
+    exploration). Returns the decisions as flat arrays ``(episode, state, action)``
     and the reward of each episode.
     """
-    up, hole = _draw(rng, n), _draw(rng, n)
+    draw, everyone = _card_source(rng, n, cards), np.arange(n)
+    up, hole = draw(everyone), draw(everyone)
     if starts is None:
-        p0, p1 = _draw(rng, n), _draw(rng, n)
+        p0, p1 = draw(everyone), draw(everyone)
         hand, ace = p0 + p1, (p0 == 1) | (p1 == 1)
         natural = ace & (hand == 11)
         low = np.flatnonzero(_values(hand, ace) < 12)
         while low.size:  # the player always hits below 12
-            c = _draw(rng, low.size)
+            c = draw(low)
             hand[low] += c
             ace[low] |= c == 1
             low = low[_values(hand[low], ace[low]) < 12]
@@ -125,7 +170,7 @@ def _simulate(rng, pi: np.ndarray, n: int, starts=None, epsilon=None):
         stuck.append(active[act == STICK])
         hit = active[act == HIT]
         natural[hit] = False  # a natural counts only if the player sticks on it
-        c = _draw(rng, hit.size)
+        c = draw(hit)
         hand[hit] += c
         ace[hit] |= c == 1
         bust = hand[hit] > 21
@@ -136,7 +181,7 @@ def _simulate(rng, pi: np.ndarray, n: int, starts=None, epsilon=None):
     d_natural = d_ace & (d_hand == 11)
     low = np.flatnonzero(_values(d_hand, d_ace) < 17)
     while low.size:  # the dealer hits below 17 and sticks on a soft 17
-        c = _draw(rng, low.size)
+        c = draw(stuck[low])
         d_hand[low] += c
         d_ace[low] |= c == 1
         low = low[_values(d_hand[low], d_ace[low]) < 17]
@@ -147,16 +192,22 @@ def _simulate(rng, pi: np.ndarray, n: int, starts=None, epsilon=None):
     return *flat, reward
 
 
-def play(pi, episodes: int, seed: int | None = None):
+def play(pi, episodes: int, seed: int | None = None, cards=None):
     """Play ``episodes`` episodes of policy ``pi`` from the deal.
 
     Returns ``(episode, state, action, reward)``: one entry per decision (the flat
     state index ``100 * ace + 10 * (sum - 12) + dealer - 1``) and the final reward
     (+1, 0 or -1) of each episode; cards from ``numpy.random.default_rng(seed)``.
+
+    ``cards`` (a test seam): integers 1 .. 10 of shape ``(episodes, k)``; episode
+    ``i`` is dealt row ``i`` in order (dealer's up and hole card, the player's two
+    cards, then each card drawn, the player's hits before the dealer's), as
+    gymnasium's ``Blackjack-v1`` deals them. A ValueError if an episode needs more
+    than ``k`` cards.
     """
     flat = np.asarray(_policy(pi)).ravel()
     episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
-    return _simulate(np.random.default_rng(seed), flat, episodes)
+    return _simulate(np.random.default_rng(seed), flat, episodes, cards=cards)
 
 
 def _checkpoints(episodes, checkpoints) -> list[int]:
