@@ -49,7 +49,8 @@ def test_sarsa_takes_the_safer_longer_path(cliff):
 
 
 def test_sarsa_online_return_is_higher_than_q_learning(cliff):
-    """Figure 6.4: about -25 for SARSA, about -50 for Q-learning (it falls off)."""
+    """S&B Example 6.6 (its unnumbered graph of online returns): about -25 for SARSA,
+    about -50 for Q-learning (it falls off)."""
     last = {
         cls: np.mean([frame["return"].iloc[-100:].mean() for *_, frame in runs])
         for cls, runs in cliff.items()
