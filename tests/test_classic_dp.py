@@ -184,8 +184,10 @@ def test_car_rental_policy_iteration_figure_4_2(rental, rental_policies):
     # pi_1 moves cars both ways already, and never more than 5
     first = moves(mdp, policies[1])
     assert first[20, 0] == 5 and first.min() < 0
-    # the optimal values lie in S&B's range of about 420 .. 612; the exact model
-    # with folded tails peaks higher (637) than the book's truncated Poisson sums
+    # S&B's value surface spans about 420 .. 612; this exact model (folded tails)
+    # has the same minimum but peaks higher (637). Why is not known: the book does
+    # not say how its computation cut off the Poisson sums or when returned cars
+    # count (chapter 5 says the same)
     assert V.min() == pytest.approx(421.4, abs=0.1)
     assert V.max() == pytest.approx(637.0, abs=0.1)
     assert V.argmin() == mdp.index((0, 0)) and V.argmax() == mdp.index((20, 20))
