@@ -193,6 +193,29 @@ def test_the_step_budget_and_the_tolerance_are_criteria(tmp_path):
     found = verdicts(report)
     assert not found[("QLearningAgent", "step budget")]
     assert found[("QLearningAgent", "near-optimal")]  # greedy path is optimal
+    failed = {c.name: c.failed_seeds for c in report.criteria}
+    assert failed["step budget"] == (0, 1) and failed["near-optimal"] == ()
+
+
+def test_a_criterion_can_pass_with_failed_seeds(tmp_path):
+    """failed_seeds names the seeds that missed a per-seed criterion, also when it
+    passes on the others (pass_fraction)."""
+    path = write(tmp_path, CORRECT)
+    seeds = [0, 1, 2]
+    every = grade.grade(path, agents=["QLearningAgent"], seeds=seeds, step_budget=1)
+    budget = next(c for c in every.criteria if c.name == "step budget")
+    assert not budget.passed and budget.failed_seeds == (0, 1, 2)
+    steps = {int(n.split()[1][:-1]): int(n.split()[2]) for n in budget.notes}
+    assert sorted(steps) == seeds and len(set(steps.values())) == 3
+    middle = sorted(steps.values())[1]  # two seeds meet it, one does not
+    report = grade.grade(
+        path, agents=["QLearningAgent"], seeds=seeds, step_budget=middle,
+        pass_fraction=0.6,
+    )  # fmt: skip
+    budget = next(c for c in report.criteria if c.name == "step budget")
+    over = tuple(s for s in seeds if steps[s] > middle)
+    assert budget.passed and len(over) == 1 and budget.failed_seeds == over
+    assert budget.notes == (f"seed {over[0]}: {steps[over[0]]} training steps",)
 
 
 @pytest.mark.parametrize(

@@ -19,10 +19,11 @@ Criteria, for each agent class:
 - **step budget**: training took at most ``step_budget`` environment steps.
 
 The last three are judged per seed; a criterion passes if at least ``pass_fraction``
-of the seeds pass it. Evaluation does not call ``learn``; if the agent has an
-attribute ``epsilon`` it is set to 0 first (greedy), otherwise the agent is run as
-it is. Keyword arguments ``n_actions``, ``epsilon`` and ``seed`` are passed to the
-constructor only if it accepts them. Put experiments in your file under
+of the seeds pass it (``Criterion.failed_seeds`` lists the others). Evaluation
+does not call ``learn``; if the agent has an attribute ``epsilon`` it is set to 0
+first (greedy), otherwise the agent is run as it is. Keyword arguments
+``n_actions``, ``epsilon`` and ``seed`` are passed to the constructor only if it
+accepts them. Put experiments in your file under
 ``if __name__ == "__main__":``: the grader imports the file, which runs the rest.
 """
 
@@ -61,13 +62,18 @@ SIGNATURES = {
 
 @dataclass(frozen=True)
 class Criterion:
-    """One line of the report: who, what, PASS or FAIL, and why."""
+    """One line of the report: who, what, PASS or FAIL, and why.
+
+    ``failed_seeds``: for a per-seed criterion, the seeds that did not meet it
+    (it may still pass, if enough others did: ``pass_fraction``).
+    """
 
     agent: str  # "" for the file itself
     name: str
     passed: bool
     detail: str
     notes: tuple[str, ...] = ()
+    failed_seeds: tuple[int, ...] = ()
 
 
 @dataclass
@@ -82,8 +88,12 @@ class Report:
     def passed(self) -> bool:
         return bool(self.criteria) and all(c.passed for c in self.criteria)
 
-    def add(self, agent, name, passed, detail, notes=()) -> bool:
-        self.criteria.append(Criterion(agent, name, bool(passed), detail, tuple(notes)))
+    def add(self, agent, name, passed, detail, notes=(), failed_seeds=()) -> bool:
+        self.criteria.append(
+            Criterion(
+                agent, name, bool(passed), detail, tuple(notes), tuple(failed_seeds)
+            )
+        )
         return bool(passed)
 
     def text(self) -> str:
@@ -335,7 +345,8 @@ def _grade_agent(report, rl, cls, name, path, options) -> None:
         passed = [row for row in per_seed if ok(row)]
         notes = [f"seed {row[0]}: {show(row)}" for row in per_seed if not ok(row)]
         detail = f"{len(passed)} of {len(seeds)} seeds {what} (need {need})"
-        report.add(name, title, len(passed) >= need, detail, notes)
+        failed = [row[0] for row in per_seed if not ok(row)]
+        report.add(name, title, len(passed) >= need, detail, notes, failed)
 
     judge(
         "reaches a goal",
