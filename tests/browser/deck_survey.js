@@ -68,12 +68,23 @@ async ({ minBody, minCode }) => {
       const r = img.getBoundingClientRect();
       const fig = img.closest("figure");
       const cap = fig ? fig.querySelector("figcaption") : null;
+      // its height in the book's 720 px column (where plotting.check_text_size
+      // keeps its text >= 9 px), and whether anything but the heading is above it
+      const vb = img.viewBox && img.viewBox.baseVal;
+      const nw = img.naturalWidth || (vb && vb.width) || 0;
+      const nh = img.naturalHeight || (vb && vb.height) || 0;
+      const above = [...slide.querySelectorAll("p, li, pre, table, .jp-OutputArea-output, mjx-container[display='true']")]
+        .filter((el) => !el.contains(img) && !el.closest("aside.notes, figcaption, h1, h2, h3")
+          && (el.compareDocumentPosition(img) & Node.DOCUMENT_POSITION_FOLLOWING)
+          && el.getBoundingClientRect().height > 0);
       figures.push({
         id: fig ? fig.id : "",
         caption: cap ? cap.textContent.trim() : "",
         alt: img.getAttribute("alt") || img.getAttribute("aria-label") || "",
         offCentre: Math.round(Math.abs((r.left + r.right) / 2 - (box.left + box.right) / 2) / scale),
         height: Math.round(r.height / scale),
+        book: nw && nh ? Math.round(nh * Math.min(1, 720 / nw)) : 0,
+        alone: above.length === 0,
       });
     }
     out.push({

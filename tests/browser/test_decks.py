@@ -158,6 +158,15 @@ def test_figures_centred_sized_and_described(deck_visit):  # noqa: F811
     figures = [f for s in survey["slides"] for f in s["figures"]]
     assert all(f["offCentre"] <= 8 for f in figures), "a figure is not centred"
     assert all(f["height"] >= 120 for f in figures), "a figure is squeezed"
+    # no figure text smaller on a slide than in the book's column (issue 7): a
+    # figure is at least as tall as there, or it has the slide to itself
+    smaller = [
+        (s["n"], f["id"], f["height"], f["book"])
+        for s in survey["slides"]
+        for f in s["figures"]
+        if f["height"] < f["book"] - 2 and not f["alone"]
+    ]
+    assert not smaller, f"{deck.name}: figures smaller than in the book: {smaller}"
     # figures with mystnb metadata: numbered caption and the alt text it gives;
     # every one is on a slide but a skipped one outside a folded solution
     # (a solution's figure is shown on its exercise's slide)

@@ -47,6 +47,8 @@ function rlnotesFit(width, height) {
   var BOTTOM = 60;            // controls, slide number and deck links
   var LIMIT = height - BOTTOM;
   var MIN_FIGURE = 300;       // a smaller figure gets a slide of its own
+  var BOOK_COLUMN = 720;      // px: the book's column (plotting.check_text_size
+                              // keeps figure text >= 9 px at this width)
   var MIN_MATH = 22 / 28;     // smallest scale of a too-wide display equation
   var MIN_LINES = 4;          // never leave fewer code lines on a slide
   var FIGURE = ".jp-OutputArea-output img, .jp-RenderedSVG > svg";
@@ -229,13 +231,24 @@ function rlnotesFit(width, height) {
     var end = img.closest("figure") || img.closest(".jp-OutputArea-child") || img;
     return Math.max(0, bottom(end, sec) - bottom(img, sec));
   }
+  // The height an image has in the book's column: its own, or less when it is
+  // wider than the column. A slide shows it at least that tall when it can (on
+  // a slide of its own if need be), so no figure text is smaller on a slide than
+  // in the book; and never under MIN_FIGURE.
+  function need(img) {
+    var box = img.viewBox && img.viewBox.baseVal;
+    var w = img.naturalWidth || (box && box.width) || 0;
+    var h = img.naturalHeight || (box && box.height) || 0;
+    if (!w || !h) { return MIN_FIGURE; }
+    return Math.max(MIN_FIGURE, Math.floor(h * Math.min(1, BOOK_COLUMN / w)));
+  }
   // The height an image gets when only its own figure stays under it.
   function figureRoom(img, sec) {
     return LIMIT - top(img, sec) - ownBelow(img, sec) - 8;
   }
   // Scale each figure into the room left under what precedes it: with all
-  // that follows it on the slide if that leaves MIN_FIGURE px, else with its
-  // own caption only (what follows then moves to a continuation slide).
+  // that follows it on the slide if that leaves it its book height (need), else
+  // with its own caption only (what follows then moves to a continuation slide).
   function sizeFigures(sec) {
     var images = sec.querySelectorAll(FIGURE);
     images.forEach(function (img) {
@@ -245,7 +258,7 @@ function rlnotesFit(width, height) {
     images.forEach(function (img) {
       var below = Math.max(0, contentBottom(sec) - bottom(img, sec));
       var room = LIMIT - top(img, sec) - below - 8;
-      if (room < MIN_FIGURE) { room = figureRoom(img, sec); }
+      if (room < need(img)) { room = figureRoom(img, sec); }
       room = Math.max(room, 120);
       img.style.height = Math.floor(room) + "px";
       img.style.maxHeight = Math.floor(room) + "px";
@@ -283,9 +296,9 @@ function rlnotesFit(width, height) {
       var block = list[k];
       var img = block.matches(FIGURE) ? block : block.querySelector(FIGURE);
       if (img) {
-        // a figure that would get less than MIN_FIGURE px (with its caption
+        // a figure that would be shorter than in the book (with its caption
         // under it) starts a new slide
-        if (figureRoom(img, sec) >= MIN_FIGURE || k <= firstContent) { continue; }
+        if (figureRoom(img, sec) >= need(img) || k <= firstContent) { continue; }
       } else if (bottom(block, sec) <= LIMIT) {
         continue;
       }
