@@ -187,7 +187,8 @@ for fn, name in ((mc, "mc_prediction"), (td0, "td0_prediction")):
             gymnasium.make("CartPole-v1"),
             lambda s, rng: 0,
             1,
-            *((0.9,) if n.startswith("mc") else (0.1, 0.9)),
+            **({} if n.startswith("mc") else {"alpha": 0.1}),
+            gamma=0.9,
         ),
         "Discrete",
     )

@@ -45,9 +45,11 @@ UNIFORM = np.full((7, 2), 0.5)
 
 def run(method, env, policy, episodes, seed):
     if method == "mc":
-        return mc_prediction(env, policy, episodes, 1.0, seed=seed, history=True)
+        return mc_prediction(env, policy, episodes, gamma=1.0, seed=seed, history=True)
     if method == "td":
-        return td0_prediction(env, policy, episodes, 0.1, 1.0, seed=seed, history=True)
+        return td0_prediction(
+            env, policy, episodes, alpha=0.1, gamma=1.0, seed=seed, history=True
+        )
     agent = A.QLearningAgent(0.1, 1.0, n_actions=2, epsilon=0.5, seed=seed)
     return rl.run_episodes(agent, env, episodes, seed=seed).to_numpy()
 

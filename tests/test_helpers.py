@@ -53,17 +53,17 @@ def test_discretizer_reproduces_chapter_0():
 
 def test_mc_estimates_reproduce_chapter_6():
     walk = gym.make("rlnotes/RandomWalk-v0")
-    V, Q = helpers.mc_estimates(walk, coin, 1000, 1.0, seed=0, first_visit=False)
+    V, Q = helpers.mc_estimates(walk, coin, 1000, first_visit=False, gamma=1.0, seed=0)
     # the every-visit table of chapter 6 (rounded as printed)
     assert V[1:6].round(3).tolist() == [0.174, 0.341, 0.513, 0.682, 0.835]
     assert Q[1:6, 1].round(3).tolist() == [0.327, 0.505, 0.685, 0.835, 1.0]
     assert Q[1:6, 0].round(3).tolist() == [0.0, 0.174, 0.346, 0.529, 0.675]
     # every-visit V agrees with mc_prediction's (the chapter's check)
-    every = rl.mc.mc_prediction(walk, coin, 1000, 1.0, first_visit=False, seed=0)
+    every = rl.mc.mc_prediction(walk, coin, 1000, first_visit=False, gamma=1.0, seed=0)
     np.testing.assert_allclose(V, every, atol=1e-12)
-    first, _ = helpers.mc_estimates(walk, coin, 1000, 1.0, seed=0)
+    first, _ = helpers.mc_estimates(walk, coin, 1000, gamma=1.0, seed=0)
     np.testing.assert_allclose(
-        first, rl.mc.mc_prediction(walk, coin, 1000, 1.0, seed=0), atol=1e-12
+        first, rl.mc.mc_prediction(walk, coin, 1000, gamma=1.0, seed=0), atol=1e-12
     )
     mdp = walk.unwrapped.mdp
     Q_true = rl.q_from_v(mdp, mdp.mrp(rl.uniform_policy(mdp)).values())

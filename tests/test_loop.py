@@ -287,8 +287,14 @@ def test_the_default_limit_is_the_documented_10_000_steps():
         lambda env: rl.run_episodes(
             rl.agents.QLearningAgent(0.5, 0.9, n_actions=1), env, 1
         ),
-        lambda env: rl.mc.mc_prediction(env, [[1.0], [1.0]], 1, 0.9),
-        lambda env: rl.td.td0_prediction(env, [[1.0], [1.0]], 1, 0.1, 0.9),
+        lambda env: rl.mc.mc_prediction(env, [[1.0], [1.0]], 1, gamma=0.9),
+        lambda env: rl.td.td0_prediction(env, [[1.0], [1.0]], 1, alpha=0.1, gamma=0.9),
+        lambda env: rl.td.n_step_td_prediction(
+            env, [[1.0], [1.0]], 1, n=2, alpha=0.1, gamma=0.9
+        ),
+        lambda env: rl.td.td_lambda_prediction(
+            env, [[1.0], [1.0]], 1, lam=0.5, alpha=0.1, gamma=0.9
+        ),
     ],
 )
 def test_the_limit_warning_points_at_the_callers_line(call):

@@ -39,18 +39,22 @@ def test_random_walk_chain_generalises_example_6_2():
 def test_n_step_by_hand(walk5, scripted):
     # C D E R from V = 0.5: with n = 2, C's target is 0 + 0 + V(E) = 0.5 and the
     # returns of D and E reach the end: 1
-    V = td.n_step_td_prediction(walk5, scripted([1, 1, 1]), 2, 1, 0.1, 1.0, V0=0.5)
+    V = td.n_step_td_prediction(
+        walk5, scripted([1, 1, 1]), 1, n=2, alpha=0.1, gamma=1.0, V0=0.5
+    )
     assert V[[3, 4, 5]] == pytest.approx([0.5, 0.55, 0.55])
     assert V[6] == 0.0  # the terminal state entered
     # with n = 3 or more every return is the Monte Carlo return 1
-    V = td.n_step_td_prediction(walk5, scripted([1, 1, 1]), 3, 1, 0.1, 1.0, V0=0.5)
+    V = td.n_step_td_prediction(
+        walk5, scripted([1, 1, 1]), 1, n=3, alpha=0.1, gamma=1.0, V0=0.5
+    )
     assert V[[3, 4, 5]] == pytest.approx([0.55, 0.55, 0.55])
 
 
 def test_n_step_truncated_bootstraps(walk5, scripted):
     # C D E, truncated after 2 steps in E: both returns bootstrap from V(E) = 0.5
     V = td.n_step_td_prediction(
-        walk5, scripted([1, 1]), 4, 1, 0.5, 0.9, V0=0.5, max_steps=2
+        walk5, scripted([1, 1]), 1, n=4, alpha=0.5, gamma=0.9, V0=0.5, max_steps=2
     )
     assert V[[3, 4, 5]] == pytest.approx([0.5 + 0.5 * (0.81 * 0.5 - 0.5), 0.475, 0.5])
 
@@ -58,21 +62,21 @@ def test_n_step_truncated_bootstraps(walk5, scripted):
 @pytest.mark.parametrize("seed", [0, 7])
 def test_one_step_and_lambda_zero_are_td0(walk19, seed):
     _, env, pi = walk19
-    args = (env, pi)
-    td0 = td.td0_prediction(*args, 30, 0.1, 1.0, seed, history=True)
-    one = td.n_step_td_prediction(*args, 1, 30, 0.1, 1.0, seed, history=True)
-    lam0 = td.td_lambda_prediction(*args, 0.0, 30, 0.1, 1.0, seed, history=True)
+    kw = dict(alpha=0.1, gamma=1.0, seed=seed, history=True)
+    td0 = td.td0_prediction(env, pi, 30, **kw)
+    one = td.n_step_td_prediction(env, pi, 30, n=1, **kw)
+    lam0 = td.td_lambda_prediction(env, pi, 30, lam=0.0, **kw)
     np.testing.assert_array_equal(one, td0)  # same random numbers, same floats
     np.testing.assert_array_equal(lam0, td0)
-    rep = td.td_lambda_prediction(
-        *args, 0.0, 30, 0.1, 1.0, seed, history=True, traces="replacing"
-    )
+    rep = td.td_lambda_prediction(env, pi, 30, lam=0.0, traces="replacing", **kw)
     np.testing.assert_array_equal(rep, td0)
 
 
 def rms_first_10(env, pi, true, n, alpha, runs):
     errors = [
-        td.n_step_td_prediction(env, pi, n, 10, alpha, 1.0, seed=k, history=True)
+        td.n_step_td_prediction(
+            env, pi, 10, n=n, alpha=alpha, gamma=1.0, seed=k, history=True
+        )
         for k in range(runs)
     ]
     H = np.array(errors)[:, :, 1:20]
@@ -93,18 +97,31 @@ def test_figure_7_2_intermediate_n_is_best(walk19):
 def test_td_lambda_by_hand(walk5, scripted):
     # C D E R from V = 0.5: only the last step has delta = 1 - 0.5; the traces
     # are then (gamma lambda)^2, gamma lambda, 1 for C, D, E
-    V = td.td_lambda_prediction(walk5, scripted([1, 1, 1]), 0.5, 1, 0.1, 1.0, V0=0.5)
+    V = td.td_lambda_prediction(
+        walk5, scripted([1, 1, 1]), 1, lam=0.5, alpha=0.1, gamma=1.0, V0=0.5
+    )
     assert V[[3, 4, 5]] == pytest.approx([0.5125, 0.525, 0.55])
-    V = td.td_lambda_prediction(walk5, scripted([1, 1, 1]), 1.0, 1, 0.1, 1.0, V0=0.5)
+    V = td.td_lambda_prediction(
+        walk5, scripted([1, 1, 1]), 1, lam=1.0, alpha=0.1, gamma=1.0, V0=0.5
+    )
     assert V[[3, 4, 5]] == pytest.approx([0.55, 0.55, 0.55])  # = constant-alpha MC
 
 
 def test_accumulating_and_replacing_traces(walk5, scripted):
     # C D C D E R: C and D are visited twice before the only nonzero delta
     path = [1, 0, 1, 1, 1]
-    acc = td.td_lambda_prediction(walk5, scripted(path), 1.0, 1, 0.1, 1.0, V0=0.5)
+    acc = td.td_lambda_prediction(
+        walk5, scripted(path), 1, lam=1.0, alpha=0.1, gamma=1.0, V0=0.5
+    )
     rep = td.td_lambda_prediction(
-        walk5, scripted(path), 1.0, 1, 0.1, 1.0, V0=0.5, traces="replacing"
+        walk5,
+        scripted(path),
+        1,
+        lam=1.0,
+        alpha=0.1,
+        gamma=1.0,
+        traces="replacing",
+        V0=0.5,
     )
     assert acc[[3, 4, 5]] == pytest.approx([0.6, 0.6, 0.55])  # traces 2, 2, 1
     assert rep[[3, 4, 5]] == pytest.approx([0.55, 0.55, 0.55])  # traces 1, 1, 1
@@ -116,7 +133,15 @@ def test_td_lambda_converges(walk5):
     true = mdp.mrp(pi).values()
     for traces in ("accumulating", "replacing"):
         V = td.td_lambda_prediction(
-            walk5, pi, 0.8, 300, 0.02, 1.0, seed=1, V0=0.5, traces=traces
+            walk5,
+            pi,
+            300,
+            lam=0.8,
+            alpha=0.02,
+            gamma=1.0,
+            traces=traces,
+            seed=1,
+            V0=0.5,
         )
         assert np.sqrt(((V - true)[1:6] ** 2).mean()) < 0.06
 
@@ -124,13 +149,34 @@ def test_td_lambda_converges(walk5):
 @pytest.mark.parametrize(
     "call, error",
     [
-        (lambda e, p: td.n_step_td_prediction(e, p, 0, 1, 0.1, 1.0), ValueError),
-        (lambda e, p: td.n_step_td_prediction(e, p, 2.0, 1, 0.1, 1.0), TypeError),
-        (lambda e, p: td.n_step_td_prediction(e, p, 2, 1, None, 1.0), TypeError),
-        (lambda e, p: td.td_lambda_prediction(e, p, 1.5, 1, 0.1, 1.0), ValueError),
-        (lambda e, p: td.td_lambda_prediction(e, p, 0.5, 1, 0.0, 1.0), ValueError),
         (
-            lambda e, p: td.td_lambda_prediction(e, p, 0.5, 1, 0.1, 1.0, traces="x"),
+            lambda e, p: td.n_step_td_prediction(e, p, 1, n=0, alpha=0.1, gamma=1.0),
+            ValueError,
+        ),
+        (
+            lambda e, p: td.n_step_td_prediction(e, p, 1, n=2.0, alpha=0.1, gamma=1.0),
+            TypeError,
+        ),
+        (
+            lambda e, p: td.n_step_td_prediction(e, p, 1, n=2, alpha=None, gamma=1.0),
+            TypeError,
+        ),
+        (
+            lambda e, p: td.td_lambda_prediction(
+                e, p, 1, lam=1.5, alpha=0.1, gamma=1.0
+            ),
+            ValueError,
+        ),
+        (
+            lambda e, p: td.td_lambda_prediction(
+                e, p, 1, lam=0.5, alpha=0.0, gamma=1.0
+            ),
+            ValueError,
+        ),
+        (
+            lambda e, p: td.td_lambda_prediction(
+                e, p, 1, lam=0.5, alpha=0.1, gamma=1.0, traces="x"
+            ),
             ValueError,
         ),
     ],
@@ -161,13 +207,13 @@ def test_figure_7_2_intermediate_n_wins_at_scale():
 #: The three online methods with the arguments that make them comparable.
 METHODS = {
     "td0_prediction": lambda env, pi, episodes, **kw: td.td0_prediction(
-        env, pi, episodes, 0.1, 0.9, **kw
+        env, pi, episodes, alpha=0.1, gamma=0.9, **kw
     ),
     "n_step_td_prediction": lambda env, pi, episodes, **kw: td.n_step_td_prediction(
-        env, pi, 2, episodes, 0.1, 0.9, **kw
+        env, pi, episodes, n=2, alpha=0.1, gamma=0.9, **kw
     ),
     "td_lambda_prediction": lambda env, pi, episodes, **kw: td.td_lambda_prediction(
-        env, pi, 0.5, episodes, 0.1, 0.9, **kw
+        env, pi, episodes, lam=0.5, alpha=0.1, gamma=0.9, **kw
     ),
 }
 
@@ -210,28 +256,32 @@ def test_defaults_V0_zero_and_no_history(name, walk5, scripted):
 def test_n_must_be_a_positive_integer_and_the_message_says_n(walk5):
     pi = np.full((7, 2), 0.5)
     with pytest.raises(ValueError, match=r"^n must be >= 1, got 0$"):
-        td.n_step_td_prediction(walk5, pi, 0, 1, 0.1, 1.0)
+        td.n_step_td_prediction(walk5, pi, 1, n=0, alpha=0.1, gamma=1.0)
     with pytest.raises(TypeError, match=r"^n must be an integer, got 2\.0$"):
-        td.n_step_td_prediction(walk5, pi, 2.0, 1, 0.1, 1.0)
+        td.n_step_td_prediction(walk5, pi, 1, n=2.0, alpha=0.1, gamma=1.0)
 
 
 def test_lam_and_traces_messages_name_them(walk5):
     pi = np.full((7, 2), 0.5)
     with pytest.raises(ValueError, match=r"^lam must be in \[0, 1\], got 1\.5$"):
-        td.td_lambda_prediction(walk5, pi, 1.5, 1, 0.1, 1.0)
+        td.td_lambda_prediction(walk5, pi, 1, lam=1.5, alpha=0.1, gamma=1.0)
     with pytest.raises(ValueError, match="^traces must be 'accumulating' or"):
-        td.td_lambda_prediction(walk5, pi, 0.5, 1, 0.1, 1.0, traces="dutch")
+        td.td_lambda_prediction(
+            walk5, pi, 1, lam=0.5, alpha=0.1, gamma=1.0, traces="dutch"
+        )
 
 
 @pytest.mark.parametrize("name", METHODS)
 def test_alpha_none_is_refused_by_every_td_method(name, walk5):
     call = {
-        "td0_prediction": lambda: td.td0_prediction(walk5, None, 1, None, 1.0),
+        "td0_prediction": lambda: td.td0_prediction(
+            walk5, None, 1, alpha=None, gamma=1.0
+        ),
         "n_step_td_prediction": lambda: td.n_step_td_prediction(
-            walk5, None, 2, 1, None, 1.0
+            walk5, None, 1, n=2, alpha=None, gamma=1.0
         ),
         "td_lambda_prediction": lambda: td.td_lambda_prediction(
-            walk5, None, 0.5, 1, None, 1.0
+            walk5, None, 1, lam=0.5, alpha=None, gamma=1.0
         ),
     }[name]
     with pytest.raises(TypeError, match=r"^alpha must be a real number in \(0, 1\]"):
@@ -241,8 +291,8 @@ def test_alpha_none_is_refused_by_every_td_method(name, walk5):
 @pytest.mark.parametrize(
     "method",
     [
-        lambda env, **kw: td.n_step_td_prediction(env, **kw, n=1),
-        lambda env, **kw: td.td_lambda_prediction(env, **kw, lam=0.0),
+        lambda env, **kw: td.n_step_td_prediction(env, n=1, **kw),
+        lambda env, **kw: td.td_lambda_prediction(env, lam=0.0, **kw),
     ],
     ids=["n_step_td_prediction(n=1)", "td_lambda_prediction(lam=0)"],
 )

@@ -59,7 +59,9 @@ def test_n_step_sweep_equals_the_scalar_function(walk19, walks, n):
     for run in range(4):
         for g, alpha in enumerate((0.4, 0.7)):
             pi = scripted(walks, run)
-            scalar = td.n_step_td_prediction(walk19, pi, n, 3, alpha, 1.0, history=True)
+            scalar = td.n_step_td_prediction(
+                walk19, pi, 3, n=n, alpha=alpha, gamma=1.0, history=True
+            )
             np.testing.assert_allclose(H[g, run], scalar, atol=1e-12)
 
 
@@ -78,7 +80,7 @@ def test_figure_7_2_sweep_equals_the_scalar_experiment(walk19):
             for run in range(n_runs):
                 pi = scripted(walks, run)
                 H = td.n_step_td_prediction(
-                    walk19, pi, n, episodes, alpha, 1.0, history=True
+                    walk19, pi, episodes, n=n, alpha=alpha, gamma=1.0, history=True
                 )
                 error = H[:, 1:20] - traces.TRUE_19
                 rms.append(np.sqrt((error**2).mean(axis=1)).mean())
@@ -97,12 +99,12 @@ def test_td_lambda_runs_equals_the_scalar_function(walk19, walks, kind):
             scalar = td.td_lambda_prediction(
                 walk19,
                 scripted(walks, run),
-                lam,
                 3,
-                alpha,
-                1.0,
-                history=True,
+                lam=lam,
+                alpha=alpha,
+                gamma=1.0,
                 traces=kind,
+                history=True,
             )
             np.testing.assert_allclose(H[g, run], scalar, atol=1e-12)
 

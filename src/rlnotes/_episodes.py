@@ -1,8 +1,10 @@
 """Episodes for the prediction methods: one run on a gymnasium environment, or many
 runs at once sampled by numpy from the model of an :class:`~rlnotes.envs.MDPEnv`.
 
-:func:`rlnotes.mc.mc_prediction` and :func:`rlnotes.td.td0_prediction` learn from
-what a *source* gives, with each update written once for both sources:
+The one episode-collection mechanism of the package:
+:func:`rlnotes.mc.mc_prediction`, the TD methods of :mod:`rlnotes.td` and
+:func:`rlnotes.helpers.sample_episodes` learn from what a *source* gives, with each
+update written once for both sources:
 
 - :class:`OneRun` steps a gymnasium environment through :func:`rlnotes.loop.rollout`
   (run 0, Python scalars);
@@ -12,9 +14,10 @@ what a *source* gives, with each update written once for both sources:
 The learner's ``V`` is (runs, S). ``episode()`` yields, for each time step, flat
 indices into ``V.ravel()``: ``(s, r, s1, ended)`` with ``ended`` the entries of the
 states entered at termination (``None`` if none), scalars for one run and arrays
-over the runs still in their episode. ``arrays()`` gives the whole episode of every
-run as (T, runs) arrays, for Monte Carlo. ``cut`` counts the episodes truncated at
-``max_steps`` (for :func:`rlnotes.loop.warn_truncated`).
+over the runs still in their episode (a prefix of the runs, shrinking as they end).
+``arrays()`` gives the whole episode of every run as (T, runs) arrays, for Monte
+Carlo; ``OneRun.steps()`` the transitions themselves. ``cut`` counts the episodes
+truncated at ``max_steps`` (for :func:`rlnotes.loop.warn_truncated`).
 """
 
 from __future__ import annotations
@@ -48,7 +51,8 @@ class OneRun:
         self.env, self.act, self.seed, self.max_steps = env, act, seed, max_steps
         self.cut = 0
 
-    def _steps(self, first: bool):
+    def steps(self, first: bool):
+        """The :class:`~rlnotes.loop.Transition` of one episode, lazily."""
         from .loop import rollout
 
         seed = self.seed if first else None
@@ -61,14 +65,14 @@ class OneRun:
 
     def episode(self, first: bool):
         """Yield ``(s, r, s1, ended)`` for each step (indices into ``V.ravel()``)."""
-        for s, _, r, s1, terminated, _ in self._steps(first):
+        for s, _, r, s1, terminated, _ in self.steps(first):
             s1 = int(s1)
             yield int(s), r, s1, s1 if terminated else None
 
     def arrays(self, first: bool):
         """``states``, ``rewards`` (T, 1), ``ok`` (T, 1): the steps with a return
         (all, if the episode terminated), ``last`` (1,): the state it ended in."""
-        steps = list(self._steps(first))
+        steps = list(self.steps(first))
         states = np.array([[int(x.s)] for x in steps])
         rewards = np.array([[x.r] for x in steps])
         ok = np.full(states.shape, steps[-1].terminated)

@@ -20,8 +20,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from . import _checks
+from .mc import visit_returns
 from .models import MRP, SWEEP_LIMIT
-from .returns import returns
 
 __all__ = [
     "batch_mc",
@@ -97,21 +97,17 @@ def _iterate(increment, V, theta, alpha) -> np.ndarray:
 
 
 def _mc_targets(s, r, done, lengths, gamma, first_visit):
-    """The return after each usable visit; truncated episodes have no returns."""
-    states, targets, start = [], [], 0
-    for length in lengths:
-        end = start + length
-        if done[end - 1]:
-            G = returns(r[start:end], gamma)
-            seen = set()
-            for t in range(start, end):
-                if first_visit and s[t] in seen:
-                    continue
-                seen.add(s[t])
-                states.append(s[t])
-                targets.append(G[t - start])
-        start = end
-    return np.array(states, dtype=int), np.array(targets, dtype=float)
+    """The return after each usable visit (:func:`rlnotes.mc.visit_returns`, one
+    episode a column); truncated episodes have no returns."""
+    start = np.cumsum(lengths) - lengths
+    column = np.repeat(np.arange(len(lengths)), lengths)
+    t = np.arange(len(s)) - start[column]
+    shape = (int(lengths.max()), len(lengths))
+    keys, rewards, ok = np.zeros(shape, int), np.zeros(shape), np.zeros(shape, bool)
+    keys[t, column], rewards[t, column] = s, r
+    ok[t, column] = done[start + lengths - 1][column]
+    _, states, G, _ = visit_returns(keys, rewards, ok, gamma, first_visit)
+    return states, G
 
 
 def batch_td0(

@@ -34,6 +34,7 @@ from functools import cache
 import numpy as np
 
 from . import _checks
+from .mc import visit_returns
 
 __all__ = [
     "HIT",
@@ -229,6 +230,23 @@ def _chunks(marks, size):
             yield step, mark if done == mark else None
 
 
+def _columns(episode, state, action, reward):
+    """The flat decisions of :func:`_simulate` as (T, episodes) arrays for
+    :func:`rlnotes.mc.visit_returns`: the states, the final reward after the
+    last decision (0 before it) and the steps that have a return (all)."""
+    lengths = np.bincount(episode, minlength=len(reward))
+    order = np.argsort(episode, kind="stable")  # each episode's decisions in order
+    t = np.empty(len(episode), dtype=int)
+    t[order] = np.arange(len(episode)) - np.repeat(
+        np.cumsum(lengths) - lengths, lengths
+    )
+    shape = (int(lengths.max()), len(reward))
+    states, rewards, ok = np.zeros(shape, int), np.zeros(shape), np.zeros(shape, bool)
+    states[t, episode], ok[t, episode] = state, True
+    rewards[lengths - 1, np.arange(len(reward))] = reward
+    return states, rewards, ok
+
+
 def mc_prediction(
     pi, episodes: int, seed: int | None = None, checkpoints=()
 ) -> dict[int, np.ndarray]:
@@ -236,17 +254,18 @@ def mc_prediction(
 
     No state repeats within a blackjack episode, so first-visit and every-visit MC
     coincide, and every state of an episode is followed by the same return, the
-    final reward. Episodes are simulated 100 000 at a time (sample means do not
-    depend on the order). Returns ``{n: V after n episodes}`` for each checkpoint and
-    for ``episodes``, of shape (2, 10, 10); states never visited are ``nan``.
+    final reward (:func:`rlnotes.mc.visit_returns` with ``gamma = 1``). Episodes
+    are simulated 100 000 at a time (sample means do not depend on the order).
+    Returns ``{n: V after n episodes}`` for each checkpoint and for ``episodes``, of
+    shape (2, 10, 10); states never visited are ``nan``.
     """
     flat = np.asarray(_policy(pi)).ravel()
     marks = _checkpoints(episodes, checkpoints)
     rng = np.random.default_rng(seed)
     total, count, out = np.zeros(200), np.zeros(200), {}
     for size, mark in _chunks(marks, 100_000):
-        ep, s, _, reward = _simulate(rng, flat, size)
-        total += np.bincount(s, reward[ep], minlength=200)
+        _, s, G, _ = visit_returns(*_columns(*_simulate(rng, flat, size)), 1.0)
+        total += np.bincount(s, G, minlength=200)
         count += np.bincount(s, minlength=200)
         if mark is not None:
             with np.errstate(invalid="ignore", divide="ignore"):

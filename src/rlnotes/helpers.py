@@ -17,9 +17,9 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from . import _checks
+from . import _checks, mc
+from ._episodes import OneRun
 from .loop import Transition, rollout
-from .returns import returns
 
 __all__ = [
     "Discretizer",
@@ -97,59 +97,63 @@ def sample_episodes(
     """``n`` episodes of ``env`` acting with ``a = policy(s, rng)``.
 
     ``rng = numpy.random.default_rng(seed)``; ``env.reset(seed=seed)`` on the first
-    episode only. Each episode is the list of :class:`rlnotes.loop.Transition`.
+    episode only. Each episode is the list of :class:`rlnotes.loop.Transition`, as
+    the prediction functions see it (:class:`rlnotes._episodes.OneRun`).
     """
     if not callable(policy):
         raise TypeError("policy must be a callable policy(s, rng) -> action")
     n = _checks.positive_int("n", n)
     rng = np.random.default_rng(seed)
-    return [
-        list(
-            rollout(
-                env,
-                lambda s: policy(s, rng),
-                seed=seed if i == 0 else None,
-                max_steps=max_steps,
-            )
-        )
-        for i in range(n)
-    ]
+    run = OneRun(env, lambda s: policy(s, rng), seed, max_steps)
+    return [list(run.steps(i == 0)) for i in range(n)]
 
 
 def mc_estimates(
     env,
     policy: Callable,
     episodes: int,
+    *,
     gamma: float,
-    seed: int | None = None,
     first_visit: bool = True,
+    seed: int | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Monte Carlo estimates ``V(s)`` and ``Q(s, a)``: mean returns after visits.
 
     The lecture's empirical means ``sum 1[S_t = s] G_t / sum 1[S_t = s]`` (and the
-    same for ``(s, a)``), first-visit by default or every-visit. Episodes from
-    :func:`sample_episodes`; Discrete spaces; truncated episodes have no returns and
-    are skipped; unvisited entries are 0.
+    same for ``(s, a)``), first-visit by default or every-visit, from the returns
+    of :func:`rlnotes.mc.visit_returns`. Episodes from :func:`sample_episodes`;
+    Discrete spaces; truncated episodes have no returns and are skipped; unvisited
+    entries are 0. Arguments as in :func:`rlnotes.mc.mc_prediction`.
+
+    Examples
+    --------
+    >>> import gymnasium as gym
+    >>> walk = gym.make("rlnotes/RandomWalk-v0")
+    >>> coin = lambda s, rng: int(rng.integers(2))
+    >>> V, Q = mc_estimates(walk, coin, 1000, gamma=1.0, seed=0)
+    >>> V.round(2)  # true values 1/6 .. 5/6
+    array([0.  , 0.18, 0.34, 0.5 , 0.69, 0.83, 0.  ])
+    >>> Q[3].round(2)  # from C: left to B (1/3) or right to D (2/3)
+    array([0.34, 0.69])
     """
     gamma = _checks.gamma_value(gamma)
     n_s, n_a = int(env.observation_space.n), int(env.action_space.n)
-    sum_v, n_v = np.zeros(n_s), np.zeros(n_s)
-    sum_q, n_q = np.zeros((n_s, n_a)), np.zeros((n_s, n_a))
-    for steps in sample_episodes(env, policy, episodes, seed):
-        if not steps[-1].terminated:
-            continue
-        seen_s, seen_sa = set(), set()
-        for step, g in zip(steps, returns([x.r for x in steps], gamma), strict=True):
-            s, a = int(step.s), int(step.a)
-            if not (first_visit and s in seen_s):
-                sum_v[s] += g
-                n_v[s] += 1
-            if not (first_visit and (s, a) in seen_sa):
-                sum_q[s, a] += g
-                n_q[s, a] += 1
-            seen_s.add(s)
-            seen_sa.add((s, a))
-    return sum_v / np.maximum(n_v, 1), sum_q / np.maximum(n_q, 1)
+    steps = sample_episodes(env, policy, episodes, seed)
+    T = max((len(x) for x in steps), default=0)
+    keys = np.zeros((2, T, len(steps)), dtype=int)  # s, and s * n_a + a
+    rewards, ok = np.zeros((T, len(steps))), np.zeros((T, len(steps)), dtype=bool)
+    for j, episode in enumerate(steps):
+        t = len(episode)
+        keys[0, :t, j] = [int(x.s) for x in episode]
+        keys[1, :t, j] = [int(x.s) * n_a + int(x.a) for x in episode]
+        rewards[:t, j] = [x.r for x in episode]
+        ok[:t, j] = episode[-1].terminated
+    means = []
+    for k, size in ((keys[0], n_s), (keys[1], n_s * n_a)):
+        _, key, G, _ = mc.visit_returns(k, rewards, ok, gamma, first_visit)
+        total = np.bincount(key, G, minlength=size)
+        means.append(total / np.maximum(np.bincount(key, minlength=size), 1))
+    return means[0], means[1].reshape(n_s, n_a)
 
 
 def greedy_episode(
@@ -207,7 +211,7 @@ def example_6_2(
     """
     import gymnasium
 
-    from . import mc, policies, td
+    from . import policies, td
 
     if alphas is None:
         alphas = {"TD": (0.05, 0.1, 0.15), "MC": (0.01, 0.02, 0.03, 0.04)}
@@ -220,12 +224,12 @@ def example_6_2(
     pi = policies.uniform_policy(mdp)
     true = mdp.mrp(pi).values()[1:6]
     start = np.full((runs, 1, mdp.n_states), V0)
-    kw = dict(V0=V0, history=True, runs=runs)
+    kw = dict(gamma=1.0, seed=seed, V0=V0, history=True, runs=runs)
 
     def history(method, alpha):  # (runs, episodes, S)
         if method == "TD":
-            return td.td0_prediction(env, pi, episodes, alpha, 1.0, seed, **kw)
-        return mc.mc_prediction(env, pi, episodes, 1.0, False, seed, alpha=alpha, **kw)
+            return td.td0_prediction(env, pi, episodes, alpha=alpha, **kw)
+        return mc.mc_prediction(env, pi, episodes, alpha=alpha, first_visit=False, **kw)
 
     def rms(H):  # (runs, episodes + 1): RMS error over A..E
         return np.sqrt(((H[..., 1:6] - true) ** 2).mean(axis=-1))

@@ -34,8 +34,11 @@ def check_max_steps(max_steps) -> int | None:
     return _checks.positive_int("max_steps", max_steps, allow_zero=False)
 
 
-def warn_truncated(where: str, cut: int, episodes: int, max_steps: int | None):
-    """Warn if the default limit cut ``cut`` of ``episodes`` episodes."""
+def warn_truncated(
+    where: str, cut: int, episodes: int, max_steps: int | None, stacklevel: int = 3
+):
+    """Warn if the default limit cut ``cut`` of ``episodes`` episodes; the warning
+    points ``stacklevel`` frames up (3: the caller of the function calling this)."""
     if cut and max_steps == MAX_STEPS:
         warnings.warn(
             f"{where}: {cut} of {episodes} episodes did not terminate within "
@@ -43,7 +46,7 @@ def warn_truncated(where: str, cut: int, episodes: int, max_steps: int | None):
             "reach a terminal state under this policy? Pass max_steps=... to change "
             "the limit (None: no limit).",
             EpisodeLimitWarning,
-            stacklevel=3,
+            stacklevel=stacklevel,
         )
 
 

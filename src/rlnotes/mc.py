@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from bisect import bisect_right
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -52,36 +53,62 @@ def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
     return act, V
 
 
-def _source(env, policy, V0, seed, max_steps, runs, episodes):
-    """Where the episodes come from (:mod:`rlnotes._episodes`) and the initial
-    (runs, S) ``V``: the env itself (``runs=None``, one run) or ``runs`` runs
-    sampled from its model."""
-    if runs is None:
-        act, V = _prepare(env, policy, V0, seed)
-        return OneRun(env, act, seed, max_steps), V[None].copy()
-    source = ModelRuns(env, policy, runs, episodes, seed, max_steps)
-    _, V = _prepare(env, policy, V0, seed)
-    return source, np.tile(V, (source.runs, 1))
+@dataclass(frozen=True)
+class PredictionRun:
+    """The checked arguments of a prediction run and where its episodes come from.
+
+    ``source`` is an :class:`rlnotes._episodes.OneRun` (``runs=None``) or a
+    :class:`rlnotes._episodes.ModelRuns`; ``V`` the initial (runs, S) estimates.
+    """
+
+    episodes: int
+    gamma: float
+    alpha: float | None
+    max_steps: int | None
+    source: OneRun | ModelRuns
+    V: np.ndarray
+
+    def result(self, H: np.ndarray, V: np.ndarray, runs, history: bool):
+        """What the prediction functions return: ``V`` or the history ``H``, with
+        the leading runs axis only when ``runs`` was given."""
+        if runs is None:
+            return H[0] if history else V[0]
+        return H if history else V
 
 
-def _check(episodes, gamma, alpha) -> tuple[int, float, float | None]:
+def prediction_run(
+    env, policy, episodes, alpha, gamma, seed, V0, max_steps, runs, need_alpha=False
+) -> PredictionRun:
+    """Check the arguments shared by the prediction functions of :mod:`rlnotes.mc`
+    and :mod:`rlnotes.td`, and set up their episodes: the env itself (``runs=None``,
+    one run) or ``runs`` runs sampled from its model. ``need_alpha``: the method
+    has no sample-mean form, so ``alpha=None`` is refused."""
     episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
     gamma = _checks.gamma_value(gamma)
-    alpha = (
-        None if alpha is None else _checks.unit_interval("alpha", alpha, open_low=True)
-    )
-    return episodes, gamma, alpha
+    if alpha is None and need_alpha:
+        raise TypeError("alpha must be a real number in (0, 1], got None")
+    if alpha is not None:
+        alpha = _checks.unit_interval("alpha", alpha, open_low=True)
+    max_steps = check_max_steps(max_steps)
+    if runs is None:
+        act, V = _prepare(env, policy, V0, seed)
+        source, V = OneRun(env, act, seed, max_steps), V[None].copy()
+    else:
+        source = ModelRuns(env, policy, runs, episodes, seed, max_steps)
+        _, V = _prepare(env, policy, V0, seed)
+        V = np.tile(V, (source.runs, 1))
+    return PredictionRun(episodes, gamma, alpha, max_steps, source, V)
 
 
 def mc_prediction(
     env,
     policy,
     episodes: int,
-    gamma: float,
-    first_visit: bool = True,
-    seed: int | None = None,
     *,
+    first_visit: bool = True,
     alpha: float | None = None,
+    gamma: float,
+    seed: int | None = None,
     V0=0.0,
     max_steps: int | None = MAX_STEPS,
     history: bool = False,
@@ -89,21 +116,28 @@ def mc_prediction(
 ) -> np.ndarray:
     """Estimate ``V_pi`` of a Discrete-observation ``env`` from sampled episodes.
 
+    The prediction functions (this one and those of :mod:`rlnotes.td`) share one
+    signature: ``(env, policy, episodes, *, <the method's parameter: first_visit,
+    n or lam>, alpha, gamma, seed, V0, max_steps, history, runs)``, everything
+    after ``episodes`` by keyword.
+
     Parameters
     ----------
     env
         A gymnasium environment with Discrete observations (states ``0 .. n-1``).
     policy
         A callable ``policy(state, rng) -> action`` or an (S, A) array ``pi[s, a]``.
-    episodes, gamma
-        Number of episodes and the discount factor.
+    episodes
+        Number of episodes.
     first_visit
         Average the return after the first visit of ``s`` in each episode only
         (default), or after every visit.
-    seed
-        Seeds the policy's generator and ``env.reset`` of the first episode.
     alpha
         ``None``: sample means (step ``1 / N(s)``); a number: constant-alpha MC.
+    gamma
+        The discount factor.
+    seed
+        Seeds the policy's generator and ``env.reset`` of the first episode.
     V0
         Initial estimate, a number or an array of length n.
     max_steps
@@ -128,7 +162,7 @@ def mc_prediction(
     >>> import rlnotes as rl
     >>> walk = gym.make("rlnotes/RandomWalk-v0")
     >>> pi = rl.uniform_policy(walk.unwrapped.mdp)
-    >>> mc_prediction(walk, pi, 1000, 1.0, seed=0).round(2)
+    >>> mc_prediction(walk, pi, 1000, gamma=1.0, seed=0).round(2)
     array([0.  , 0.17, 0.33, 0.51, 0.68, 0.85, 0.  ])
 
     Returns
@@ -138,19 +172,68 @@ def mc_prediction(
         at termination get value 0; unvisited states keep ``V0``. With ``runs``,
         one more leading axis: (runs, n) or (runs, episodes, n).
     """
-    episodes, gamma, alpha = _check(episodes, gamma, alpha)
-    max_steps = check_max_steps(max_steps)
-    source, V = _source(env, policy, V0, seed, max_steps, runs, episodes)
+    args = alpha, gamma, seed, V0, max_steps, runs
+    run = prediction_run(env, policy, episodes, *args)
+    V, source = run.V, run.source
     N = np.zeros(V.shape, dtype=int)
-    H = np.empty((V.shape[0], episodes, V.shape[1]))
-    for i in range(episodes):
+    H = np.empty((V.shape[0], run.episodes, V.shape[1]))
+    for i in range(run.episodes):
         states, rewards, ok, last = source.arrays(i == 0)
-        _learn_from_returns(V, N, states, rewards, ok, last, gamma, alpha, first_visit)
+        _learn_from_returns(
+            V, N, states, rewards, ok, last, run.gamma, run.alpha, first_visit
+        )
         H[:, i] = V
-    warn_truncated("mc_prediction", source.cut, episodes * V.shape[0], max_steps)
-    if runs is None:
-        return H[0] if history else V[0]
-    return H if history else V
+    warn_truncated("mc_prediction", source.cut, run.episodes * len(V), run.max_steps)
+    return run.result(H, V, runs, history)
+
+
+def visit_returns(keys, rewards, ok, gamma: float, first_visit: bool = True):
+    """The return that follows each visit, in the episodes of many columns at once.
+
+    The Monte Carlo core of the package: :func:`mc_prediction`,
+    :func:`rlnotes.helpers.mc_estimates`, :func:`rlnotes.batch.batch_mc` and
+    :func:`rlnotes.blackjack.mc_prediction` all learn from what it gives.
+
+    ``keys``, ``rewards`` and ``ok`` are (T, columns) arrays, one episode a column:
+    ``keys[t, j]`` the integer visited at time ``t`` (a state, or a pair ``s * A +
+    a``), ``rewards[t, j]`` the reward ``R_{t+1}`` that follows (0 after the
+    episode's end), ``ok`` the steps that have a return (those of terminated
+    episodes). ``G_t = R_{t+1} + gamma G_{t+1}``, backwards, as
+    :func:`rlnotes.returns.returns`.
+
+    Returns the flat arrays ``column, key, G, visit``, column by column in time
+    order, of the steps with a return; ``visit`` counts the earlier visits of the
+    same key in the same column (0: the first visit). With ``first_visit`` only the
+    first visits are returned.
+
+    Examples
+    --------
+    >>> keys, rewards = np.array([[2], [3], [2]]), np.array([[0.0], [0.0], [1.0]])
+    >>> column, key, G, visit = visit_returns(keys, rewards, keys >= 0, 0.5, False)
+    >>> key.tolist(), G.tolist(), visit.tolist()
+    ([2, 3, 2], [0.25, 0.5, 1.0], [0, 0, 1])
+    >>> visit_returns(keys, rewards, keys >= 0, 0.5)[1].tolist()  # first visits
+    [2, 3]
+    """
+    G = np.zeros(rewards.shape)
+    g = np.zeros(rewards.shape[1:])
+    for t in range(len(rewards) - 1, -1, -1):
+        g = rewards[t] + gamma * g
+        G[t] = g
+    column, t = np.nonzero(ok.T)  # column by column, in time order
+    key, G = keys[t, column], G[t, column]
+    pair = column * (int(key.max(initial=0)) + 1) + key  # (column, key) as one int
+    order = np.argsort(pair, kind="stable")  # by (column, key), in time order
+    pair = pair[order]
+    first = np.flatnonzero(np.r_[True, pair[1:] != pair[:-1]])
+    visit = np.empty(key.size, dtype=int)
+    visit[order] = np.arange(key.size) - np.repeat(
+        first, np.diff(np.r_[first, key.size])
+    )
+    if first_visit:
+        use = visit == 0
+        return column[use], key[use], G[use], visit[use]
+    return column, key, G, visit
 
 
 def _learn_from_returns(V, N, states, rewards, ok, last, gamma, alpha, first_visit):
@@ -159,28 +242,15 @@ def _learn_from_returns(V, N, states, rewards, ok, last, gamma, alpha, first_vis
     ``states``, ``rewards`` (T, runs): ``S_t`` and ``R_{t+1}`` (0 after a run's
     end); ``ok`` marks the steps of terminated episodes (a truncated one has no
     returns); ``last`` the state each episode ended in (its value becomes 0).
-    ``G_t = R_{t+1} + gamma G_{t+1}`` backwards, as :func:`rlnotes.returns`;
-    then ``V(S_t) += step (G_t - V(S_t))``, ``step = alpha`` or ``1 / N(S_t)``, in
+    The returns after the visits come from :func:`visit_returns`; then
+    ``V(S_t) += step (G_t - V(S_t))``, ``step = alpha`` or ``1 / N(S_t)``, in
     time order for each (run, state): the j-th visits of all of them at once.
     """
-    runs, n = V.shape
+    n = V.shape[1]
     done = ok.any(axis=0)
     V[np.flatnonzero(done), last[done]] = 0.0
-    G = np.zeros(rewards.shape)
-    g = np.zeros(runs)
-    for t in range(len(rewards) - 1, -1, -1):
-        g = rewards[t] + gamma * g
-        G[t] = g
-    t, run = np.nonzero(ok)  # in time order
-    if t.size == 0:
-        return
-    key = run * n + states[t, run]  # an index into V.ravel()
-    order = np.argsort(key, kind="stable")  # by (run, state), in time order
-    key, G = key[order], G[t, run][order]
-    first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-    visit = np.arange(len(key)) - np.repeat(first, np.diff(np.r_[first, len(key)]))
-    if first_visit:
-        key, G, visit = key[first], G[first], visit[first]
+    run, s, G, visit = visit_returns(states, rewards, ok, gamma, first_visit)
+    key = run * n + s  # an index into V.ravel()
     flat_V, flat_N = V.reshape(-1), N.reshape(-1)
     for j in range(int(visit.max(initial=-1)) + 1):
         use = visit == j

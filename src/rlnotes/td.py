@@ -1,67 +1,116 @@
-"""TD(0) prediction: move ``V(S_t)`` towards ``R_{t+1} + gamma V(S_{t+1})`` each step.
+"""TD prediction: move ``V(S_t)`` towards a target that bootstraps from ``V``.
 
-Sutton & Barto 2018, section 6.1; the lecture's
-``V(S_t) <- V(S_t) + alpha (R_{t+1} + gamma V(S_{t+1}) - V(S_t))``.
+TD(0) (Sutton & Barto 2018, section 6.1; the lecture's
+``V(S_t) <- V(S_t) + alpha (R_{t+1} + gamma V(S_{t+1}) - V(S_t))``) is the
+``n = 1`` case of n-step TD (section 7.1): one implementation, :func:`_n_step`,
+serves both, for one run on the env or many runs sampled from its model.
+TD(lambda) (section 12.2) keeps eligibility traces instead.
+
+The prediction functions share the signature of :func:`rlnotes.mc.mc_prediction`:
+``(env, policy, episodes, *, <n or lam>, alpha, gamma, seed, V0, max_steps,
+history, runs)``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .loop import MAX_STEPS, check_max_steps, rollout, warn_truncated
-from .mc import _check, _prepare, _source
+from . import _checks
+from .loop import MAX_STEPS, warn_truncated
+from .mc import PredictionRun, prediction_run
 
 
-class _Episodes:
-    """The checked arguments of a TD prediction run, and its episodes.
+def _predict(name, n, env, policy, episodes, args, history, runs):
+    """:func:`_n_step` on a checked :func:`rlnotes.mc.prediction_run`; ``args`` are
+    ``(alpha, gamma, seed, V0, max_steps)``; ``name`` the method, for the warning."""
+    run = prediction_run(env, policy, episodes, *args, runs, need_alpha=True)
+    H = _n_step(run, n)
+    cut, total = run.source.cut, run.episodes * len(run.V)
+    warn_truncated(name, cut, total, run.max_steps, stacklevel=4)  # past _predict
+    return run.result(H, run.V, runs, history)
 
-    ``for i, transitions in enumerate(run)`` plays the episodes one by one; each
-    ``transitions`` is lazy, so the caller learns from a step before the next
-    action is chosen. Only the first ``env.reset`` is seeded (the generators then
-    continue). ``cut`` counts the episodes that ``max_steps`` truncated, for
-    :func:`~rlnotes.loop.warn_truncated`.
+
+def _n_step(run: PredictionRun, n: int) -> np.ndarray:
+    """n-step TD over the episodes of ``run``; updates ``run.V``, returns the
+    (runs, episodes, S) estimates after each episode.
+
+    The source yields, step by step, flat indices into ``V.ravel()`` over the runs
+    still in their episode (a prefix that shrinks as runs end). The last ``n``
+    steps' states and rewards sit in ring buffers, row ``t % n``. At step ``t`` the
+    state of ``tau = t - n + 1`` moves towards ``G = R_{tau+1} + ... +
+    gamma^{n-1} R_{tau+n} + gamma^n V(S_{tau+n})``; when runs end, the steps left
+    in their buffers move towards returns cut short by the end (no bootstrap after
+    a termination, whose state's value is 0; a bootstrap from the last state after
+    a truncation). ``n = 1`` is TD(0): ``G = R_{t+1} + gamma V(S_{t+1})``.
     """
+    V, alpha = run.V, run.alpha
+    Vs = V.reshape(-1)  # every run's V in one vector (a view); s and s1 index it
+    H = np.empty((V.shape[0], run.episodes, V.shape[1]))
+    powers = run.gamma ** np.arange(n + 1)
+    window = [(tau + np.arange(n)) % n for tau in range(n)]  # rows tau .. tau + n - 1
 
-    def __init__(self, env, policy, episodes, alpha, gamma, seed, V0, max_steps):
-        self.episodes, self.gamma, self.alpha = _check(episodes, gamma, alpha)
-        if self.alpha is None:
-            raise TypeError("alpha must be a real number in (0, 1], got None")
-        self.max_steps = check_max_steps(max_steps)
-        self.act, self.V = _prepare(env, policy, V0, seed)
-        self.env, self.seed, self.cut = env, seed, 0
+    def update(s, rows, lo, hi, last):
+        """``V(s) += alpha (G - V(s))`` for the runs ``lo:hi``, the rewards of the
+        buffer ``rows`` (in time order) and then ``last = V(S_end)``."""
+        k = len(rows)
+        if k == 1:
+            G = R[rows[0], lo:hi]
+        else:
+            G = powers[:k] @ R[rows, lo:hi]
+        G = G + powers[k] * last
+        Vs[s] += alpha * (G - Vs[s])
 
-    def __iter__(self):
-        for i in range(self.episodes):
-            yield self._transitions(self.seed if i == 0 else None)
+    for i in range(run.episodes):
+        R = S = None
+        t, c, s1 = 0, 0, None
+        for s, r, s1_t, ended in run.source.episode(i == 0):
+            s = np.asarray(s).reshape(-1)  # one run: scalars
+            if R is None:
+                R, S = np.zeros((n, len(s))), np.zeros((n, len(s)), dtype=int)
+            if len(s) < c:  # runs len(s):c ended at the last step
+                _tails(update, S, t, n, len(s), c, Vs[s1[len(s) : c]])
+            s1, c = np.asarray(s1_t).reshape(-1), len(s)
+            R[t % n, :c], S[t % n, :c] = r, s
+            if ended is not None:  # terminal successors: value 0, no bootstrap
+                Vs[ended] = 0.0
+            tau = t - n + 1
+            if tau >= 0:
+                update(S[tau % n, :c], window[tau % n], 0, c, Vs[s1])
+            t += 1
+        _tails(update, S, t, n, 0, c, Vs[s1])
+        H[:, i] = V
+    return H
 
-    def _transitions(self, seed):
-        steps = 0
-        for step in rollout(self.env, self.act, seed=seed, max_steps=self.max_steps):
-            steps += 1
-            yield step
-        self.cut += step.truncated and steps == self.max_steps
+
+def _tails(update, S, T, n, lo, hi, last) -> None:
+    """The updates of the runs ``lo:hi`` whose episodes ended with ``T`` steps:
+    ``tau = T - n + 1 .. T - 1``, returns cut short by the end."""
+    for tau in range(max(T - n + 1, 0), T):
+        rows = (tau + np.arange(T - tau)) % n
+        update(S[tau % n, lo:hi], rows, lo, hi, last)
 
 
 def td0_prediction(
     env,
     policy,
     episodes: int,
+    *,
     alpha: float,
     gamma: float,
     seed: int | None = None,
     V0=0.0,
-    *,
     max_steps: int | None = MAX_STEPS,
     history: bool = False,
     runs: int | None = None,
 ) -> np.ndarray:
     """Estimate ``V_pi`` of a Discrete-observation ``env`` online with TD(0).
 
-    ``policy``, ``seed``, ``V0``, ``max_steps`` (default
+    ``policy``, ``episodes``, ``gamma``, ``seed``, ``V0``, ``max_steps`` (default
     :data:`rlnotes.loop.MAX_STEPS`, with a warning when it cuts episodes),
     ``history`` and ``runs`` (many runs at once, sampled from the model) as in
-    :func:`rlnotes.mc.mc_prediction`. A terminal transition does not bootstrap
-    (the state entered gets value 0); a truncated one does, from ``V(s1)``.
+    :func:`rlnotes.mc.mc_prediction`; ``alpha`` the step size. A terminal
+    transition does not bootstrap (the state entered gets value 0); a truncated one
+    does, from ``V(s1)``. It is :func:`n_step_td_prediction` with ``n = 1``.
 
     Examples
     --------
@@ -69,7 +118,7 @@ def td0_prediction(
     >>> import rlnotes as rl
     >>> walk = gym.make("rlnotes/RandomWalk-v0")
     >>> pi = rl.uniform_policy(walk.unwrapped.mdp)
-    >>> td0_prediction(walk, pi, 1000, 0.05, 1.0, seed=0).round(2)
+    >>> td0_prediction(walk, pi, 1000, alpha=0.05, gamma=1.0, seed=0).round(2)
     array([0.  , 0.16, 0.4 , 0.57, 0.79, 0.92, 0.  ])
 
     Returns
@@ -78,41 +127,23 @@ def td0_prediction(
         ``V`` of length n, or with ``history=True`` the (episodes, n) estimates after
         each episode; with ``runs``, (runs, n) or (runs, episodes, n).
     """
-    episodes, gamma, alpha = _check(episodes, gamma, alpha)
-    if alpha is None:
-        raise TypeError("alpha must be a real number in (0, 1], got None")
-    max_steps = check_max_steps(max_steps)
-    source, V = _source(env, policy, V0, seed, max_steps, runs, episodes)
-    H = np.empty((V.shape[0], episodes, V.shape[1]))
-    Vs = V.reshape(-1)  # every run's V in one vector (a view); s and s1 index it
-    for i in range(episodes):
-        # scalars for one run on env, arrays over the live runs of the model
-        for s, r, s1, ended in source.episode(i == 0):
-            if ended is not None:  # terminal successors: value 0, no bootstrap
-                Vs[ended] = 0.0
-            Vs[s] += alpha * (r + gamma * Vs[s1] - Vs[s])
-        H[:, i] = V
-    warn_truncated("td0_prediction", source.cut, episodes * V.shape[0], max_steps)
-    if runs is None:
-        return H[0] if history else V[0]
-    return H if history else V
-
-
-# --- n-step TD and TD(lambda) prediction (Sutton & Barto 2018, 7.1 and 12.2) --------
+    args = alpha, gamma, seed, V0, max_steps
+    return _predict("td0_prediction", 1, env, policy, episodes, args, history, runs)
 
 
 def n_step_td_prediction(
     env,
     policy,
-    n: int,
     episodes: int,
+    *,
+    n: int,
     alpha: float,
     gamma: float,
     seed: int | None = None,
     V0=0.0,
-    *,
     max_steps: int | None = MAX_STEPS,
     history: bool = False,
+    runs: int | None = None,
 ) -> np.ndarray:
     """Estimate ``V_pi`` online with n-step TD (S&B section 7.1).
 
@@ -120,58 +151,38 @@ def n_step_td_prediction(
     n-step return ``G = R_{tau+1} + ... + gamma^{n-1} R_{tau+n}
     + gamma^n V(S_{tau+n})``; returns that reach the episode's end are plain Monte
     Carlo returns (no bootstrap after a termination, a bootstrap from the last state
-    after a truncation). ``n = 1`` is :func:`td0_prediction`, step for step and with
-    the same random numbers; ``n`` at least the episode length is constant-alpha MC.
-    Arguments and result as in :func:`td0_prediction`.
+    after a truncation). ``n = 1`` is :func:`td0_prediction` (the same code);
+    ``n`` at least the episode length is constant-alpha MC. The other arguments and
+    the result as in :func:`td0_prediction`.
+
+    Examples
+    --------
+    S&B's random walk, stepping left or right by a coin (true values 1/6 .. 5/6):
+
+    >>> from gymnasium import make
+    >>> coin = lambda s, rng: int(rng.integers(2))
+    >>> walk = make("rlnotes/RandomWalk-v0")
+    >>> V = n_step_td_prediction(walk, coin, 1000, n=4, alpha=0.02, gamma=1.0, seed=0)
+    >>> bool(abs(V[1:6] - [1/6, 2/6, 3/6, 4/6, 5/6]).max() < 0.2)
+    True
     """
-    from . import _checks
-
     n = _checks.positive_int("n", n, allow_zero=False)
-    run = _Episodes(env, policy, episodes, alpha, gamma, seed, V0, max_steps)
-    alpha, V = run.alpha, run.V
-    H = np.empty((run.episodes, len(V)))
-    powers = run.gamma ** np.arange(n + 1)
-
-    def n_step_return(rewards, tau, end, last_value):
-        """``sum_{i < end - tau} gamma^i R_{tau+i+1} + gamma^(end-tau) last_value``."""
-        k = end - tau
-        G = float(np.dot(powers[:k], rewards[tau:end])) if k > 1 else rewards[tau]
-        return G + powers[k] * last_value
-
-    for i, transitions in enumerate(run):
-        states, rewards = [], []
-        for t, step in enumerate(transitions):
-            states.append(int(step.s))
-            rewards.append(step.r)
-            s1 = int(step.s1)
-            if step.terminated:
-                V[s1] = 0.0
-            tau = t - n + 1
-            if tau >= 0:
-                s = states[tau]
-                last = 0.0 if step.terminated else V[s1]
-                V[s] += alpha * (n_step_return(rewards, tau, t + 1, last) - V[s])
-        T = len(states)
-        last = 0.0 if step.terminated else V[s1]
-        for tau in range(max(T - n + 1, 0), T):  # returns cut short by the end
-            s = states[tau]
-            V[s] += alpha * (n_step_return(rewards, tau, T, last) - V[s])
-        H[i] = V
-    warn_truncated("n_step_td_prediction", run.cut, run.episodes, run.max_steps)
-    return H if history else V
+    args = alpha, gamma, seed, V0, max_steps
+    name = "n_step_td_prediction"
+    return _predict(name, n, env, policy, episodes, args, history, runs)
 
 
 def td_lambda_prediction(
     env,
     policy,
-    lam: float,
     episodes: int,
+    *,
+    lam: float,
     alpha: float,
     gamma: float,
+    traces: str = "accumulating",
     seed: int | None = None,
     V0=0.0,
-    *,
-    traces: str = "accumulating",
     max_steps: int | None = MAX_STEPS,
     history: bool = False,
 ) -> np.ndarray:
@@ -183,31 +194,40 @@ def td_lambda_prediction(
     ``alpha delta E`` and decays ``E *= gamma lam``. Traces start at 0 in each
     episode. ``lam = 0`` is :func:`td0_prediction` exactly; ``lam = 1`` with
     accumulating traces is every-visit constant-alpha MC, up to the online updates.
-    Arguments and result as in :func:`td0_prediction`.
-    """
-    from . import _checks
+    The other arguments and the result as in :func:`td0_prediction` (one run).
 
+    Examples
+    --------
+    On the random walk, with the (S, A) array of the uniform policy:
+
+    >>> import gymnasium
+    >>> import numpy as np
+    >>> walk, pi = gymnasium.make("rlnotes/RandomWalk-v0"), np.full((7, 2), 0.5)
+    >>> V = td_lambda_prediction(walk, pi, 500, lam=0.8, alpha=0.02, gamma=1.0, seed=1)
+    >>> V.round(2)
+    array([0.  , 0.21, 0.35, 0.5 , 0.71, 0.88, 0.  ])
+    """
     lam = _checks.unit_interval("lam", lam)
     if traces not in ("accumulating", "replacing"):
         raise ValueError(
             f"traces must be 'accumulating' or 'replacing', got {traces!r}"
         )
-    run = _Episodes(env, policy, episodes, alpha, gamma, seed, V0, max_steps)
-    alpha, gamma, V = run.alpha, run.gamma, run.V
+    args = alpha, gamma, seed, V0, max_steps, None
+    run = prediction_run(env, policy, episodes, *args, need_alpha=True)
+    alpha, gamma, V = run.alpha, run.gamma, run.V[0]
     H = np.empty((run.episodes, len(V)))
     E = np.zeros(len(V))
     decay = gamma * lam
     accumulate = traces == "accumulating"
-    for i, transitions in enumerate(run):
+    for i in range(run.episodes):
         E[:] = 0.0
-        for step in transitions:
-            s, s1 = int(step.s), int(step.s1)
-            if step.terminated:
+        for s, r, s1, ended in run.source.episode(i == 0):
+            if ended is not None:  # terminal successor: value 0, no bootstrap
                 V[s1] = 0.0
-            delta = step.r + gamma * V[s1] - V[s]
+            delta = r + gamma * V[s1] - V[s]
             E[s] = E[s] + 1.0 if accumulate else 1.0
             V += alpha * delta * E
             E *= decay
         H[i] = V
-    warn_truncated("td_lambda_prediction", run.cut, run.episodes, run.max_steps)
+    warn_truncated("td_lambda_prediction", run.source.cut, run.episodes, run.max_steps)
     return H if history else V
