@@ -183,6 +183,11 @@ def model_episodes(walk, runs, episodes, seed):
         (td0_prediction, dict(alpha=0.3, gamma=0.9)),
         (td.n_step_td_prediction, dict(n=3, alpha=0.3, gamma=0.9)),
         (td.n_step_td_prediction, dict(n=40, alpha=0.2, gamma=0.9)),  # all tails
+        (td.td_lambda_prediction, dict(lam=0.7, alpha=0.2, gamma=0.9)),
+        (
+            td.td_lambda_prediction,
+            dict(lam=0.7, alpha=0.2, gamma=0.9, traces="replacing"),
+        ),
         (mc_prediction, dict(gamma=0.9, first_visit=True)),
         (mc_prediction, dict(gamma=0.9, first_visit=False, alpha=0.2)),
         (mc_prediction, dict(gamma=1.0, first_visit=False)),
@@ -459,6 +464,10 @@ def test_runs_keep_the_envs_own_time_limit_and_do_not_call_it_a_cut():
         kw = dict(n=3, alpha=0.5, gamma=0.5, max_steps=4)
         one = td.n_step_td_prediction(swapping(50), pi, 2, **kw)
         many = td.n_step_td_prediction(swapping(50), pi, 2, **kw, runs=3)
+        np.testing.assert_array_equal(many, np.tile(one, (3, 1)))
+        kw = dict(lam=0.5, alpha=0.5, gamma=0.5, max_steps=4)
+        one = td.td_lambda_prediction(swapping(50), pi, 2, **kw)
+        many = td.td_lambda_prediction(swapping(50), pi, 2, **kw, runs=3)
         np.testing.assert_array_equal(many, np.tile(one, (3, 1)))
 
 

@@ -68,12 +68,11 @@ class PredictionRun:
     source: OneRun | ModelRuns
     V: np.ndarray
 
-    def result(self, H: np.ndarray, V: np.ndarray, runs, history: bool):
+    def result(self, H: np.ndarray, history: bool) -> np.ndarray:
         """What the prediction functions return: ``V`` or the history ``H``, with
         the leading runs axis only when ``runs`` was given."""
-        if runs is None:
-            return H[0] if history else V[0]
-        return H if history else V
+        out = H if history else self.V
+        return out[0] if isinstance(self.source, OneRun) else out
 
 
 def prediction_run(
@@ -184,7 +183,7 @@ def mc_prediction(
         )
         H[:, i] = V
     warn_truncated("mc_prediction", source.cut, run.episodes * len(V), run.max_steps)
-    return run.result(H, V, runs, history)
+    return run.result(H, history)
 
 
 def visit_returns(keys, rewards, ok, gamma: float, first_visit: bool = True):

@@ -4,7 +4,8 @@ TD(0) (Sutton & Barto 2018, section 6.1; the lecture's
 ``V(S_t) <- V(S_t) + alpha (R_{t+1} + gamma V(S_{t+1}) - V(S_t))``) is the
 ``n = 1`` case of n-step TD (section 7.1): one implementation, :func:`_n_step`,
 serves both, for one run on the env or many runs sampled from its model.
-TD(lambda) (section 12.2) keeps eligibility traces instead.
+TD(lambda) (section 12.2) keeps eligibility traces instead (:func:`_traces`), on
+the same episodes.
 
 The prediction functions share the signature of :func:`rlnotes.mc.mc_prediction`:
 ``(env, policy, episodes, *, <n or lam>, alpha, gamma, seed, V0, max_steps,
@@ -13,6 +14,8 @@ history, runs)``.
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from . import _checks
@@ -20,14 +23,15 @@ from .loop import MAX_STEPS, warn_truncated
 from .mc import PredictionRun, prediction_run
 
 
-def _predict(name, n, env, policy, episodes, args, history, runs):
-    """:func:`_n_step` on a checked :func:`rlnotes.mc.prediction_run`; ``args`` are
-    ``(alpha, gamma, seed, V0, max_steps)``; ``name`` the method, for the warning."""
+def _predict(name, learn, env, policy, episodes, args, history, runs):
+    """``learn(run)`` (:func:`_n_step` or :func:`_traces`) on a checked
+    :func:`rlnotes.mc.prediction_run`; ``args`` are ``(alpha, gamma, seed, V0,
+    max_steps)``; ``name`` the method, for the warning."""
     run = prediction_run(env, policy, episodes, *args, runs, need_alpha=True)
-    H = _n_step(run, n)
+    H = learn(run)
     cut, total = run.source.cut, run.episodes * len(run.V)
     warn_truncated(name, cut, total, run.max_steps, stacklevel=4)  # past _predict
-    return run.result(H, run.V, runs, history)
+    return run.result(H, history)
 
 
 def _n_step(run: PredictionRun, n: int) -> np.ndarray:
@@ -128,7 +132,8 @@ def td0_prediction(
         each episode; with ``runs``, (runs, n) or (runs, episodes, n).
     """
     args = alpha, gamma, seed, V0, max_steps
-    return _predict("td0_prediction", 1, env, policy, episodes, args, history, runs)
+    learn = partial(_n_step, n=1)
+    return _predict("td0_prediction", learn, env, policy, episodes, args, history, runs)
 
 
 def n_step_td_prediction(
@@ -168,8 +173,8 @@ def n_step_td_prediction(
     """
     n = _checks.positive_int("n", n, allow_zero=False)
     args = alpha, gamma, seed, V0, max_steps
-    name = "n_step_td_prediction"
-    return _predict(name, n, env, policy, episodes, args, history, runs)
+    name, learn = "n_step_td_prediction", partial(_n_step, n=n)
+    return _predict(name, learn, env, policy, episodes, args, history, runs)
 
 
 def td_lambda_prediction(
@@ -185,6 +190,7 @@ def td_lambda_prediction(
     V0=0.0,
     max_steps: int | None = MAX_STEPS,
     history: bool = False,
+    runs: int | None = None,
 ) -> np.ndarray:
     """Estimate ``V_pi`` online with TD(lambda), the backward view (S&B 12.2).
 
@@ -194,7 +200,7 @@ def td_lambda_prediction(
     ``alpha delta E`` and decays ``E *= gamma lam``. Traces start at 0 in each
     episode. ``lam = 0`` is :func:`td0_prediction` exactly; ``lam = 1`` with
     accumulating traces is every-visit constant-alpha MC, up to the online updates.
-    The other arguments and the result as in :func:`td0_prediction` (one run).
+    The other arguments and the result as in :func:`td0_prediction`.
 
     Examples
     --------
@@ -212,22 +218,31 @@ def td_lambda_prediction(
         raise ValueError(
             f"traces must be 'accumulating' or 'replacing', got {traces!r}"
         )
-    args = alpha, gamma, seed, V0, max_steps, None
-    run = prediction_run(env, policy, episodes, *args, need_alpha=True)
-    alpha, gamma, V = run.alpha, run.gamma, run.V[0]
-    H = np.empty((run.episodes, len(V)))
-    E = np.zeros(len(V))
+    args = alpha, gamma, seed, V0, max_steps
+    name = "td_lambda_prediction"
+    learn = partial(_traces, lam=lam, accumulate=traces == "accumulating")
+    return _predict(name, learn, env, policy, episodes, args, history, runs)
+
+
+def _traces(run: PredictionRun, lam: float, accumulate: bool) -> np.ndarray:
+    """TD(lambda) over the episodes of ``run`` (as :func:`_n_step`): each step
+    ``delta``, the trace of ``S_t``, then every state of each live run moves by
+    ``alpha delta E`` and its traces decay by ``gamma lam``."""
+    alpha, gamma, V = run.alpha, run.gamma, run.V
+    n_states, Vs = V.shape[1], V.reshape(-1)
+    H = np.empty((len(V), run.episodes, n_states))
+    E = np.zeros(V.shape)
+    Es = E.reshape(-1)
     decay = gamma * lam
-    accumulate = traces == "accumulating"
     for i in range(run.episodes):
         E[:] = 0.0
         for s, r, s1, ended in run.source.episode(i == 0):
-            if ended is not None:  # terminal successor: value 0, no bootstrap
-                V[s1] = 0.0
-            delta = r + gamma * V[s1] - V[s]
-            E[s] = E[s] + 1.0 if accumulate else 1.0
-            V += alpha * delta * E
-            E *= decay
-        H[i] = V
-    warn_truncated("td_lambda_prediction", run.source.cut, run.episodes, run.max_steps)
-    return H if history else V
+            if ended is not None:  # terminal successors: value 0, no bootstrap
+                Vs[ended] = 0.0
+            delta = r + gamma * Vs[s1] - Vs[s]
+            Es[s] = Es[s] + 1.0 if accumulate else 1.0
+            rows, step = s // n_states, alpha * delta  # the live runs
+            V[rows] += (step[:, None] if np.ndim(step) else step) * E[rows]
+            E[rows] *= decay
+        H[:, i] = V
+    return H
