@@ -8,7 +8,7 @@ import pytest
 
 import rlnotes as rl
 from catalog import MDP_EXAMPLES
-from rlnotes import dp, examples
+from rlnotes import _storage, dp, examples
 
 # S&B Figure 4.1, left column: v_k of the random policy after k synchronous sweeps.
 FIGURE_4_1 = {
@@ -339,10 +339,10 @@ def test_sparse_kernels_agree_with_dense_ones(make, monkeypatch):
     # Force the CSR products and the sparse solve on these small models.
     models = make() if make is gym_models else [make()]
     dense = [(dp.value_iteration(m), dp.policy_iteration(m)) for m in models]
-    monkeypatch.setattr(rl.models, "DENSE_KERNEL_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
     for mdp, (vi, pi) in zip(models, dense, strict=True):
         twin = sparse_twin(mdp)
-        assert not twin._dense_kernel
+        assert not twin.storage.dense_kernel
         for solve, expected in ((dp.value_iteration, vi), (dp.policy_iteration, pi)):
             got = solve(twin)
             np.testing.assert_allclose(got.V, expected.V, rtol=0, atol=1e-9)
@@ -366,7 +366,7 @@ def test_a_100x100_grid_is_built_and_solved_without_dense_arrays():
     np.testing.assert_allclose(result.V, expected, atol=1e-4)
     with pytest.raises(ValueError, match="use mdp.P_sa"):
         mdp.P  # noqa: B018  (4e8 entries: only the sparse form exists)
-    assert "P" not in vars(mdp) and "reward" not in vars(mdp)
+    assert not mdp.storage.has_dense and "reward" not in mdp.storage.cache
 
 
 # --- modified policy iteration, Gauss-Seidel, the epsilon rule --------------------
@@ -582,9 +582,9 @@ def test_value_iteration_sparse_kernel_gives_the_dense_result(monkeypatch, in_pl
     (AIMA's 4x3 world, slips), it gives the dense kernel's V*, sweeps and policy."""
     mdp = examples.russell_norvig_4x3()
     dense = dp.value_iteration(mdp, in_place=in_place)
-    monkeypatch.setattr(rl.models, "DENSE_KERNEL_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
     mdp = examples.russell_norvig_4x3()
-    assert not mdp._dense_kernel
+    assert not mdp.storage.dense_kernel
     sparse = dp.value_iteration(mdp, in_place=in_place)
     np.testing.assert_allclose(sparse.V, dense.V, rtol=0, atol=1e-12)
     np.testing.assert_array_equal(sparse.policy, dense.policy)
@@ -641,9 +641,9 @@ def test_modified_policy_iteration_stops_only_below_theta():
 def test_bellman_operators_are_what_the_algorithms_compose(make, kernel, monkeypatch):
     mdp = make()
     if kernel == "sparse":
-        monkeypatch.setattr(rl.models, "DENSE_KERNEL_LIMIT", 0)
+        monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
         mdp = sparse_twin(mdp)
-        assert not mdp._dense_kernel
+        assert not mdp.storage.dense_kernel
     rng = np.random.default_rng(0)
     V = rng.normal(size=mdp.n_states)
     Q = rl.q_from_v(mdp, V)

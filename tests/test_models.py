@@ -11,7 +11,7 @@ import pytest
 import scipy.sparse as sp
 
 import rlnotes as rl
-from rlnotes import models
+from rlnotes import _storage, models
 
 # The lecture's Sleep / Run / Ice Cream chain (Out[22]).
 SRI_STATES = ["Sleep", "Run", "Ice Cream"]
@@ -516,8 +516,8 @@ def random_mdp(S, A, seed, terminal_last=True):
 @pytest.fixture
 def sparse_kernels(monkeypatch):
     """Make every model 'big': sparse products, and no dense view above 4 entries."""
-    monkeypatch.setattr(models, "DENSE_KERNEL_LIMIT", 0)
-    monkeypatch.setattr(models, "DENSE_LIMIT", 4)
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DENSE_LIMIT", 4)
 
 
 # --------------------------------------------------------------------------------
@@ -533,7 +533,7 @@ def test_sparse_chain_samples_and_views_as_the_dense_one():
         assert sparse.sample("C1", 60, seed=4, stop_at_absorbing=stop) == dense.sample(
             "C1", 60, seed=4, stop_at_absorbing=stop
         )
-    assert "P" not in vars(sparse)  # sampling did not build the dense view
+    assert not sparse.storage.has_dense  # sampling did not build the dense view
     np.testing.assert_array_equal(sparse.absorbing(), dense.absorbing())
     np.testing.assert_array_equal(sparse.P, P)
     assert_read_only(sparse.P)
@@ -609,7 +609,7 @@ def test_a_sparse_mrp_solves_iterates_and_backs_up_as_the_dense_one(sparse_kerne
     expected = np.linalg.solve(np.eye(7) - 0.9 * P, R)
     V0 = np.linspace(-1.0, 1.0, 7)
     for mrp in (dense, sparse):
-        assert not mrp._dense_kernel
+        assert not mrp.storage.dense_kernel
         np.testing.assert_allclose(mrp.values(), expected, atol=1e-12)
         got = mrp.values(method="iterate", theta=1e-12)
         np.testing.assert_allclose(got, expected, atol=1e-9)
@@ -626,7 +626,7 @@ def test_a_sparse_mrp_solves_iterates_and_backs_up_as_the_dense_one(sparse_kerne
         gs = list(itertools.islice(mrp.sweeps(V0, in_place=True), 3))[-1]
         np.testing.assert_allclose(sync, V_sync, atol=1e-14)
         np.testing.assert_allclose(gs, V_gs, atol=1e-14)
-        assert "P" not in vars(mrp)  # no dense array was built
+        assert not mrp.storage.has_dense  # no dense array was built
         chain = mrp.chain
         assert chain.sample("C1", 30, seed=2) == rl.MarkovChain(
             P, STUDENT_STATES
@@ -655,7 +655,7 @@ def test_exact_values_of_a_small_model_are_numpys_solve_bit_for_bit():
     P = random_mrp_P(40, seed=3)
     R = np.random.default_rng(4).normal(size=40)
     mrp = rl.MRP(P, R, 0.95)
-    assert mrp._dense_kernel
+    assert mrp.storage.dense_kernel
     np.testing.assert_array_equal(
         mrp.values(), np.linalg.solve(np.eye(40) - 0.95 * P, R)
     )
@@ -702,8 +702,8 @@ def test_sweep_limit_can_be_lowered(monkeypatch):
 
 
 def test_big_sparse_systems_use_bicgstab(monkeypatch):
-    monkeypatch.setattr(models, "DENSE_KERNEL_LIMIT", 0)
-    monkeypatch.setattr(models, "DIRECT_SOLVE_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DIRECT_SOLVE_LIMIT", 0)
     P = random_mrp_P(60, seed=7)
     R = np.random.default_rng(8).uniform(0.001, 0.01, size=60)  # |R| < 1
     mrp = rl.MRP(sp.csr_array(P), R, 0.95)
@@ -735,14 +735,14 @@ def _spy_spsolve(monkeypatch):
 
 
 def test_direct_solve_up_to_the_limit_included(monkeypatch):
-    monkeypatch.setattr(models, "DENSE_KERNEL_LIMIT", 0)
-    monkeypatch.setattr(models, "DIRECT_SOLVE_LIMIT", 3)
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DIRECT_SOLVE_LIMIT", 3)
     calls = _spy_spsolve(monkeypatch)
     np.testing.assert_allclose(
         rl.MRP(SRI_P, [1.0, 1.0, 1.0], 0.5).values(), [2.0] * 3, atol=1e-12
     )
     assert calls == [(3, 3)]
-    monkeypatch.setattr(models, "DIRECT_SOLVE_LIMIT", 2)
+    monkeypatch.setattr(_storage, "DIRECT_SOLVE_LIMIT", 2)
     rl.MRP(SRI_P, [1.0, 1.0, 1.0], 0.5).values()
     assert calls == [(3, 3)]  # BiCGSTAB above the limit
 
@@ -760,8 +760,8 @@ def test_the_direct_solve_limit_is_200000_states(monkeypatch):
 def test_a_bicgstab_that_fails_raises(monkeypatch):
     import scipy.sparse.linalg as spla
 
-    monkeypatch.setattr(models, "DENSE_KERNEL_LIMIT", 0)
-    monkeypatch.setattr(models, "DIRECT_SOLVE_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DIRECT_SOLVE_LIMIT", 0)
     monkeypatch.setattr(spla, "bicgstab", lambda A, b, **kw: (np.zeros_like(b), 7))
     with pytest.raises(ValueError, match=r"did not converge \(info=7\)"):
         rl.MRP(SRI_P, [1.0, 1.0, 1.0], 0.5).values()
@@ -772,13 +772,13 @@ def test_a_bicgstab_that_fails_raises(monkeypatch):
 
 
 def test_dense_limit_is_inclusive(monkeypatch):
-    monkeypatch.setattr(models, "DENSE_LIMIT", 9)
+    monkeypatch.setattr(_storage, "DENSE_LIMIT", 9)
     kept = rl.MarkovChain(SRI_P)  # 9 entries: kept dense, no CSR copy
-    assert "P" in vars(kept) and "_csr" not in vars(kept)
+    assert kept.storage.has_dense and not kept.storage.has_csr
     built = rl.MarkovChain(sp.csr_array(np.array(SRI_P)))
     np.testing.assert_array_equal(built.P, SRI_P)  # 9 entries: the view exists
     assert_read_only(built.P)
-    monkeypatch.setattr(models, "DENSE_LIMIT", 8)
+    monkeypatch.setattr(_storage, "DENSE_LIMIT", 8)
     with pytest.raises(ValueError, match=r"P would be a dense array of shape \(3, 3\)"):
         rl.MarkovChain(sp.csr_array(np.array(SRI_P))).P  # noqa: B018
 
@@ -786,13 +786,13 @@ def test_dense_limit_is_inclusive(monkeypatch):
 def test_dense_input_above_the_limit_is_stored_sparse(monkeypatch):
     dense, _ = random_mdp(5, 3, seed=1)  # built before the limit is lowered
     reference = dense.P_sa.copy()
-    monkeypatch.setattr(models, "DENSE_LIMIT", 4)
+    monkeypatch.setattr(_storage, "DENSE_LIMIT", 4)
     chain = rl.MarkovChain(np.array(STUDENT_P), STUDENT_STATES)
-    assert "P" not in vars(chain)
+    assert not chain.storage.has_dense
     np.testing.assert_array_equal(chain.P_csr.toarray(), STUDENT_P)
     np.testing.assert_array_equal(chain.absorbing(), np.eye(7)[6])
     mdp = rl.MDP(np.asarray(reference.toarray()).reshape(5, 3, 5), dense.R, 0.9)
-    assert "P" not in vars(mdp)
+    assert not mdp.storage.has_dense
     assert mdp.P_sa.shape == (15, 5)
     assert (mdp.P_sa != reference).nnz == 0
     with pytest.raises(ValueError, match=r"use mdp\.P_sa"):
@@ -805,10 +805,10 @@ def test_dense_kernel_limit_is_inclusive_and_50000(monkeypatch):
             sp.csr_array(np.ones((n_actions, 1))), np.zeros((1, n_actions)), 0.5
         )
 
-    assert one_state(50_000)._dense_kernel
-    assert not one_state(50_001)._dense_kernel
-    monkeypatch.setattr(models, "DENSE_KERNEL_LIMIT", 3)
-    assert one_state(3)._dense_kernel and not one_state(4)._dense_kernel
+    assert one_state(50_000).storage.dense_kernel
+    assert not one_state(50_001).storage.dense_kernel
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 3)
+    assert one_state(3).storage.dense_kernel and not one_state(4).storage.dense_kernel
 
 
 def test_small_dense_models_use_dense_products_only():
@@ -818,17 +818,17 @@ def test_small_dense_models_use_dense_products_only():
     Q = rl.q_from_v(mdp, np.arange(6.0))
     np.testing.assert_array_equal(Q, mdp.R + 0.9 * (mdp.P @ np.arange(6.0)))
     mrp = mdp.mrp(rl.uniform_policy(mdp))
-    assert "P" in vars(mrp)
+    assert mrp.storage.has_dense
     mrp.backup(np.ones(6))
     for in_place in (False, True):
         next(mrp.sweeps(in_place=in_place))
-    assert "_csr" not in vars(mdp) and "_csr" not in vars(mrp)
+    assert not mdp.storage.has_csr and not mrp.storage.has_csr
     chain = rl.MRP(SRI_P, [0.0, 1.0, 2.0], 0.5).chain
-    assert "P" in vars(chain)
+    assert chain.storage.has_dense
 
 
 def test_csr_index_dtype_is_int32_while_it_fits():
-    build = models._CSR.build
+    build = _storage.CSR.build
     empty = (np.zeros(2, dtype=np.int64), np.zeros(0, np.int64), np.zeros(0))
     assert build(*empty, (1, 2**31 - 2)).indices.dtype == np.int32
     assert build(*empty, (1, 2**31 - 1)).indices.dtype == np.int64
@@ -844,8 +844,8 @@ def test_csr_index_dtype_is_int32_while_it_fits():
 
 def test_sparse_mdp_policies_and_q_agree_with_the_dense_model(monkeypatch):
     dense_ref, _ = random_mdp(7, 3, seed=11)
-    monkeypatch.setattr(models, "DENSE_KERNEL_LIMIT", 0)
-    monkeypatch.setattr(models, "DENSE_LIMIT", 4)
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DENSE_LIMIT", 4)
     sparse_ref = rl.MDP(dense_ref.P_sa, dense_ref.R, 0.9, terminal=dense_ref.terminal)
     V = np.linspace(-2.0, 3.0, 7)
     # Computed with the dense formulas on the reference model.
@@ -865,7 +865,7 @@ def test_sparse_mdp_policies_and_q_agree_with_the_dense_model(monkeypatch):
             mrp.values(), np.linalg.solve(np.eye(7) - 0.9 * P_pi, R_pi), atol=1e-10
         )
     np.testing.assert_allclose(rl.q_from_v(sparse_ref, V), Q, atol=1e-14)
-    assert "P" not in vars(sparse_ref)
+    assert not sparse_ref.storage.has_dense
     with pytest.raises(ValueError, match=r"use mdp\.P_sa"):
         sparse_ref.P  # noqa: B018
 
@@ -873,7 +873,7 @@ def test_sparse_mdp_policies_and_q_agree_with_the_dense_model(monkeypatch):
 def test_sparse_value_iteration_agrees_with_dense(monkeypatch):
     dense, sparse = random_mdp(8, 3, seed=21)
     expected = rl.dp.value_iteration(dense, theta=1e-12)
-    monkeypatch.setattr(models, "DENSE_KERNEL_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
     got = rl.dp.value_iteration(sparse, theta=1e-12)
     np.testing.assert_allclose(got.V, expected.V, atol=1e-10)
     np.testing.assert_array_equal(got.policy, expected.policy)
@@ -894,7 +894,7 @@ def test_an_empty_last_row_is_kept_in_the_sparse_form(monkeypatch):
     assert_read_only(mdp.R)
     assert mdp.P_sa.shape == (4, 2)
     np.testing.assert_array_equal(mdp.P_sa.toarray(), P.reshape(4, 2))
-    monkeypatch.setattr(models, "DENSE_KERNEL_LIMIT", 0)
+    monkeypatch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
     Q = rl.q_from_v(mdp, [1.0, 0.0])
     np.testing.assert_array_equal(Q, [[2.0, -0.5], [0.0, -np.inf]])
     sparse = rl.MDP(
@@ -951,9 +951,9 @@ def test_disallowed_actions_and_terminal_states_are_checked():
 
 
 def test_csr_matvec_fallback_without_scipys_private_module(monkeypatch):
-    monkeypatch.setattr(models, "_MATVEC", [])
+    monkeypatch.setattr(_storage, "_MATVEC", [])
     monkeypatch.setitem(sys.modules, "scipy.sparse._sparsetools", None)
-    m = models._CSR.from_dense(np.array([[0.0, 2.0], [1.0, 3.0], [0.0, 0.0]]))
+    m = _storage.CSR.from_dense(np.array([[0.0, 2.0], [1.0, 3.0], [0.0, 0.0]]))
     np.testing.assert_array_equal(m.matvec(np.array([1.0, 10.0])), [20.0, 31.0, 0.0])
     y = np.full(3, 5.0)
     np.testing.assert_array_equal(m.matvec(np.array([1.0, 10.0]), out=y), [20, 31, 0])
@@ -1011,7 +1011,7 @@ def test_from_gymnasium_refuses_bad_outcomes(outcome, error, match):
 def test_csr_transpose_and_row_selection_of_a_rectangular_matrix():
     # dp transposes the (S*A, S) matrix of an MDP: not only square ones.
     M = np.array([[0.0, 2.0, 0.0], [1.0, 0.0, 3.0], [0.0, 0.0, 0.0], [4.0, 5.0, 0.0]])
-    m = models._CSR.from_dense(M)
+    m = _storage.CSR.from_dense(M)
     t = m.transpose()
     assert t.shape == (3, 4)
     np.testing.assert_array_equal(t.dense(), M.T)

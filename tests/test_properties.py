@@ -32,7 +32,7 @@ from scipy import sparse, stats
 from scipy.optimize import linprog
 
 import rlnotes as rl
-from rlnotes import dp, envs, models
+from rlnotes import _storage, dp, envs
 
 # --- strategies: random small MDPs and Markov chains -------------------------------
 
@@ -79,7 +79,7 @@ class Case:
         ones for ``kernel="sparse"`` (every model here is below the limit)."""
         with pytest.MonkeyPatch.context() as patch:
             if self.kernel == "sparse":
-                patch.setattr(models, "DENSE_KERNEL_LIMIT", 0)
+                patch.setattr(_storage, "DENSE_KERNEL_LIMIT", 0)
             yield
 
 

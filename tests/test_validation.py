@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import rlnotes as rl
+from rlnotes import _storage
 from rlnotes.policies import greedy_from_q
 
 AB = ["A", "B"]
@@ -684,7 +685,7 @@ def test_sparse_mdp_forms_are_one_model():
 
 
 def test_dense_view_of_a_big_sparse_model_says_what_to_use(monkeypatch):
-    monkeypatch.setattr(rl.models, "DENSE_LIMIT", 4)
+    monkeypatch.setattr(_storage, "DENSE_LIMIT", 4)
     chain = rl.MarkovChain(sparse(np.eye(3)))
     with pytest.raises(ValueError, match=r"shape \(3, 3\).*use chain\.P_csr"):
         chain.P  # noqa: B018

@@ -15,7 +15,7 @@ import numpy as np
 ATOL = 1e-8  # tolerance for "sums to one"
 
 
-def _not_a_number(x) -> str | None:
+def not_a_number(x) -> str | None:
     """What is wrong with one entry ``x`` of a numeric input, or None if nothing."""
     if isinstance(x, str | bytes | np.str_ | np.bytes_):
         return f"a string {x!r}"
@@ -36,7 +36,7 @@ def _first_bad_entry(value, index=()):
             if found is not None:
                 return found
         return None
-    problem = _not_a_number(value)
+    problem = not_a_number(value)
     return None if problem is None else (index, problem)
 
 
@@ -77,7 +77,7 @@ def real_array(name: str, value, shape: tuple[int, ...] | None = None) -> np.nda
         )
     if kind == "O":
         for i, x in enumerate(raw.flat):
-            problem = _not_a_number(x)
+            problem = not_a_number(x)
             if problem is not None:
                 where = [int(k) for k in np.unravel_index(i, raw.shape)]
                 raise TypeError(

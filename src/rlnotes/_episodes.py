@@ -128,7 +128,7 @@ class ModelRuns:
         limits = [m for m in (max_steps, limit) if m is not None]
         self.max_steps = min(limits) if limits else None
         self.start_cdf = base._start_cdf
-        csr = mdp._csr
+        csr = mdp.storage.csr
         counts = np.diff(csr.indptr)
         width = max(int(counts.max(initial=1)), 1)
         # successors' cumulative probabilities, one row per (s, a), padded with inf;

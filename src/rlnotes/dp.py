@@ -21,29 +21,20 @@ small models, and for big ones one sparse product per sweep,
 from __future__ import annotations
 
 from dataclasses import dataclass
-from types import SimpleNamespace
 
 import numpy as np
 
 from . import _checks
+from ._storage import CSR, finite_states, reachable, solve
 from .models import (
-    _CSR,
     MDP,
-    _converge,
-    _finite_states,
-    _policy_csr,
-    _q,
-    _reachable,
-    _solve,
+    action_values,
+    check_policy,
+    converge,
+    policy_csr,
     q_from_v,
 )
-from .policies import (
-    _greedy_mask,
-    check_policy,
-    greedy_from_q,
-    greedy_policy,
-    uniform_policy,
-)
+from .policies import greedy_from_q, greedy_mask, greedy_policy, uniform_policy
 
 __all__ = [
     "DPResult",
@@ -94,7 +85,7 @@ def T_pi(mdp: MDP, policy, V) -> np.ndarray:
     """
     mdp = _mdp(mdp)
     pi = check_policy(mdp, policy)
-    Q = np.where(mdp.allowed, _q(mdp, _values(mdp, V)), 0.0)
+    Q = np.where(mdp.allowed, action_values(mdp, _values(mdp, V)), 0.0)
     return np.einsum("sa,sa->s", pi, Q)
 
 
@@ -196,11 +187,11 @@ def _proper_greedy(mdp: MDP, Q: np.ndarray) -> np.ndarray:
     pi = np.array(greedy_from_q(mdp, Q))
     if mdp.gamma < 1.0:
         return pi
-    tied = _greedy_mask(mdp, Q)
+    tied = greedy_mask(mdp, Q)
     done = mdp.terminal.copy()
     S, A = mdp.n_states, mdp.n_actions
     while True:
-        into = mdp._csr.matvec(done.astype(float)).reshape(S, A) > 0
+        into = mdp.storage.csr.matvec(done.astype(float)).reshape(S, A) > 0
         toward = tied & into & ~done[:, None]
         states = np.flatnonzero(toward.any(axis=1))
         if states.size == 0:
@@ -211,7 +202,7 @@ def _proper_greedy(mdp: MDP, Q: np.ndarray) -> np.ndarray:
 
 
 def _result(mdp: MDP, V: np.ndarray, iterations: int, pi=None) -> DPResult:
-    Q = _q(mdp, V)
+    Q = action_values(mdp, V)
     pi = _proper_greedy(mdp, Q) if pi is None else np.array(pi)
     _readonly(V, Q, pi)
     return DPResult(V=V, Q=Q, policy=pi, iterations=iterations)
@@ -224,25 +215,21 @@ def _evaluate(mdp: MDP, pi: np.ndarray, V0=None) -> np.ndarray:
     ``numpy.linalg.solve`` for small models, a sparse solve for big ones.
     """
     R_pi = np.einsum("sa,sa->s", pi, mdp.R)
-    if mdp._dense_kernel:
+    if mdp.storage.dense_kernel:
         P_pi = np.einsum("sa,sat->st", pi, mdp.P)
-        model = SimpleNamespace(_dense_kernel=True, P=P_pi)
-        csr = None
     else:
-        csr = _policy_csr(mdp, pi)
-        model = SimpleNamespace(_dense_kernel=False, _csr=csr)
+        P_pi = policy_csr(mdp, pi)
     if mdp.gamma < 1.0:
         zero = np.zeros(mdp.n_states, dtype=bool)
     else:
-        if csr is None:
-            csr = _CSR.from_dense(model.P)
-        zero = _finite_states(csr, R_pi, mdp.gamma, mdp.states)
-    return _solve(model, R_pi, mdp.gamma, zero, V0)
+        csr = P_pi if isinstance(P_pi, CSR) else CSR.from_dense(P_pi)
+        zero = finite_states(csr, R_pi, mdp.gamma, mdp.states)
+    return solve(P_pi, R_pi, mdp.gamma, zero, V0)
 
 
 def _deterministic(mdp: MDP, Q: np.ndarray) -> np.ndarray:
     """The one-hot greedy policy of ``Q`` (ties: lowest index), unchecked."""
-    best = _greedy_mask(mdp, Q)
+    best = greedy_mask(mdp, Q)
     pi = np.zeros(best.shape)
     pi[np.arange(mdp.n_states), np.argmax(best, axis=1)] = 1.0
     return pi
@@ -254,7 +241,7 @@ def policy_iteration(mdp: MDP, policy=None, max_iterations: int = 1000) -> DPRes
     Starts from ``policy`` (default: uniform random). Each evaluation is exact (the
     linear solve of ``mdp.mrp(pi)``: ``numpy.linalg.solve`` on small models, a
     sparse direct solve on big ones, and warm-started BiCGSTAB above
-    ``models.DIRECT_SOLVE_LIMIT`` states). The policy counts as stable when no
+    ``DIRECT_SOLVE_LIMIT`` states). The policy counts as stable when no
     action improves on it by more than a rounding error in any state, which stops
     the flip-flopping between equally good actions that an exact "policy
     unchanged" test allows (S&B Exercise 4.4). ``iterations`` counts the
@@ -273,7 +260,7 @@ def policy_iteration(mdp: MDP, policy=None, max_iterations: int = 1000) -> DPRes
     V = None
     for iteration in range(1, max_iterations + 1):
         V = _evaluate(mdp, pi, V)
-        Q = _q(mdp, V)
+        Q = action_values(mdp, V)
         V_pi = np.einsum("sa,sa->s", pi, np.where(mdp.allowed, Q, 0.0))
         tolerance = 1e-9 * max(1.0, np.abs(V).max())
         if np.all(Q.max(axis=1) - V_pi <= tolerance):
@@ -289,14 +276,14 @@ def _check_undiscounted(mdp: MDP) -> None:
     if mdp.gamma < 1.0:
         return
     S, A = mdp.n_states, mdp.n_actions
-    csr = mdp._csr
+    csr = mdp.storage.csr
     loops = csr.diagonal(A).reshape(S, A)
     still = np.abs(loops - 1.0) <= _checks.ATOL
     zero = np.all(~mdp.allowed | (still & (mdp.R == 0)), axis=1)
     graph = csr.transpose()  # (S, S*A): column s*A + a -> row s'
     state_of = graph.indices // A  # s' <- s*A + a  becomes  s' <- s
-    backwards = _CSR.build(graph.indptr, state_of, graph.data, (S, S))
-    reach = _reachable(backwards, zero)
+    backwards = CSR.build(graph.indptr, state_of, graph.data, (S, S))
+    reach = reachable(backwards, zero)
     if not reach.all():
         bad = [mdp.states[i] for i in np.flatnonzero(~reach)[:12]]
         more = ", ..." if (~reach).sum() > 12 else ""
@@ -335,14 +322,14 @@ def _optimal_sweeps(mdp: MDP, V: np.ndarray, in_place: bool):
     masked = np.where(mdp.allowed, mdp.R, -np.inf)
     if in_place:
         V = V.copy()
-        if mdp._dense_kernel:
+        if mdp.storage.dense_kernel:
             P = mdp.P
             while True:
                 for s in range(S):
                     V[s] = (masked[s] + gamma * (P[s] @ V)).max()
                 yield V.copy()
-        indptr, indices, data = mdp._csr[:3]
-        action = mdp._csr.rows() % A
+        indptr, indices, data = mdp.storage.csr[:3]
+        action = mdp.storage.csr.rows() % A
         while True:
             for s in range(S):
                 lo, hi = indptr[s * A], indptr[s * A + A]
@@ -358,7 +345,7 @@ def _optimal_sweeps(mdp: MDP, V: np.ndarray, in_place: bool):
     Q = np.empty(S * A)
     blocks = Q.reshape(A, S)
     P = _by_action(mdp)
-    if mdp._dense_kernel:  # Q = R + gamma (P V), as written: one matrix-vector product
+    if mdp.storage.dense_kernel:  # Q = R + gamma (P V), as written: one product
         while True:
             np.dot(P, V, out=Q)
             Q *= gamma
@@ -376,18 +363,19 @@ def _optimal_sweeps(mdp: MDP, V: np.ndarray, in_place: bool):
 
 def _by_action(mdp: MDP):
     """The transitions with their rows action-major (row ``a*S + s``): a dense
-    (A*S, S) array for the dense kernel, else CSR arrays; cached on the model."""
-    dense = mdp._dense_kernel
-    name = "_P_by_action" if dense else "_csr_by_action"
-    P = mdp.__dict__.get(name)
+    (A*S, S) array for the dense kernel, else CSR arrays; kept with the model's
+    storage."""
+    dense = mdp.storage.dense_kernel
+    key = ("by_action", dense)
+    P = mdp.storage.cache.get(key)
     if P is None:
         S, A = mdp.n_states, mdp.n_actions
         if dense:
             P = np.ascontiguousarray(mdp.P.transpose(1, 0, 2)).reshape(A * S, S)
         else:
             order = (np.arange(A)[:, None] + A * np.arange(S)[None, :]).ravel()
-            P = mdp._csr.select_rows(order)
-        object.__setattr__(mdp, name, P)
+            P = mdp.storage.csr.select_rows(order)
+        mdp.storage.cache[key] = P
     return P
 
 
@@ -435,7 +423,7 @@ def value_iteration(
     if max_sweeps is None:
         _check_undiscounted(mdp)
     V0 = np.zeros(mdp.n_states)
-    V, n = _converge(_optimal_sweeps(mdp, V0, in_place), V0, threshold, max_sweeps)
+    V, n = converge(_optimal_sweeps(mdp, V0, in_place), V0, threshold, max_sweeps)
     return _result(mdp, V, n)
 
 
@@ -469,20 +457,20 @@ def modified_policy_iteration(
     S, A, gamma = mdp.n_states, mdp.n_actions, mdp.gamma
     V = np.zeros(S)
     for iteration in range(1, max_iterations + 1):
-        Q = _q(mdp, V)
+        Q = action_values(mdp, V)
         V_new = Q.max(axis=1)
         delta = np.max(np.abs(V_new - V))
         V = V_new
         if delta < threshold:
             return _result(mdp, V, iteration)
-        a = np.argmax(_greedy_mask(mdp, Q), axis=1)
+        a = np.argmax(greedy_mask(mdp, Q), axis=1)
         R_pi = mdp.R[np.arange(S), a]
-        if mdp._dense_kernel:
+        if mdp.storage.dense_kernel:
             P_pi = mdp.P[np.arange(S), a]
             for _ in range(k):
                 V = R_pi + gamma * (P_pi @ V)
         else:
-            P_pi = mdp._csr.select_rows(np.arange(S) * A + a)
+            P_pi = mdp.storage.csr.select_rows(np.arange(S) * A + a)
             buffer = np.empty(S)
             for _ in range(k):
                 V = R_pi + gamma * P_pi.matvec(V, out=buffer)

@@ -112,7 +112,7 @@ from gymnasium import spaces
 
 from . import examples
 from ._registration import ENV_IDS, register_envs
-from .grid import GridLayout, GridMDP, _reward_data, check_reward
+from .grid import GridLayout, GridMDP, check_reward, check_reward_data
 from .models import MDP
 
 __all__ = [
@@ -159,9 +159,9 @@ class MDPEnv(gymnasium.Env):
         self.mdp = mdp
         self.render_mode = render_mode
         if reward is None and isinstance(mdp, GridMDP):
-            self._reward_data = mdp._reward_data
+            self._reward_data = mdp.reward_data
         else:
-            self._reward_data, _ = _reward_data(mdp, reward)
+            self._reward_data, _ = check_reward_data(mdp, reward)
         self._reward = reward
         if start is None:
             mu = (~mdp.terminal).astype(float)
@@ -169,7 +169,7 @@ class MDPEnv(gymnasium.Env):
                 raise ValueError("every state of the MDP is terminal; nowhere to start")
             mu /= mu.sum()
         else:
-            mu = mdp._start_distribution(start)
+            mu = mdp.start_distribution(start)
             if np.any(mu[mdp.terminal] > 0):
                 bad = [mdp.states[s] for s in np.flatnonzero(mdp.terminal & (mu > 0))]
                 raise ValueError(
@@ -188,7 +188,7 @@ class MDPEnv(gymnasium.Env):
         self._start_prob = self.start.tolist()
         # Sampling tables, from the CSR rows of P_sa: the cumulative distribution
         # of each row (s, a) over its stored entries, as Python lists for bisect.
-        csr = mdp._csr
+        csr = mdp.storage.csr
         self._indptr = csr.indptr.tolist()
         self._next = csr.indices.tolist()
         self._prob = csr.data.tolist()

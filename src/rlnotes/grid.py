@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 import textwrap
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import InitVar, dataclass, field
 from functools import cached_property
 from numbers import Real
 from types import MappingProxyType
@@ -45,8 +45,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _checks
-from .models import _CSR, DENSE_LIMIT, MDP, _Sparse
+from . import _checks, _storage
+from ._storage import CSR
+from .models import MDP
 
 __all__ = [
     "ACTIONS",
@@ -311,10 +312,12 @@ class GridMDP(MDP):
     """
 
     layout: GridLayout = None
-    reward: np.ndarray = None
+    reward: InitVar[np.ndarray] = None
+    reward_data: np.ndarray = field(init=False)
+    _reward_dense: np.ndarray = field(init=False)
 
-    def __post_init__(self):
-        super().__post_init__()
+    def __post_init__(self, P, reward):
+        super().__post_init__(P)
         if not isinstance(self.layout, GridLayout):
             raise TypeError(
                 f"layout must be a GridLayout, got {type(self.layout).__name__}"
@@ -323,45 +326,51 @@ class GridMDP(MDP):
             raise ValueError(
                 "the states of a GridMDP must be the layout's cells in order"
             )
-        data, dense = _reward_data(self, self.__dict__.get("reward"))
-        object.__setattr__(self, "_reward_data", data)
-        if dense is None:
-            self.__dict__.pop("reward", None)
-        else:
-            object.__setattr__(self, "reward", dense)
-
-    def __getattr__(self, name: str):
-        if name == "reward":
-            value = _reward_view(self, self._reward_data)
-        elif name == "reward_sa":
-            csr = self._csr
-            value = csr._replace(data=self._reward_data).scipy()
-        else:
-            return super().__getattr__(name)
-        object.__setattr__(self, name, value)
-        return value
+        data, dense = check_reward_data(self, reward)
+        object.__setattr__(self, "reward_data", data)
+        object.__setattr__(self, "_reward_dense", dense)
 
 
-# The field's default lives in the dataclass __init__; without the class attribute,
-# a GridMDP that keeps its reward sparse builds ``reward`` on first use.
-del GridMDP.reward
+def _reward_table(self) -> np.ndarray:
+    """The dense (S, A, S) reward table ``r(s, a, s')`` (read-only; the one given,
+    or built once from ``reward_data``)."""
+    if self._reward_dense is not None:
+        return self._reward_dense
+    cache = self.storage.cache
+    if "reward" not in cache:
+        cache["reward"] = _reward_view(self, self.reward_data)
+    return cache["reward"]
+
+
+def _reward_sparse(self):
+    """``r(s, a, s')`` as a scipy.sparse (S*A, S) table, the pattern of ``P_sa``."""
+    cache = self.storage.cache
+    if "reward_sa" not in cache:
+        csr = self.storage.csr
+        cache["reward_sa"] = csr._replace(data=self.reward_data).scipy()
+    return cache["reward_sa"]
+
+
+# After the dataclass is made: ``reward`` is the constructor's argument there.
+GridMDP.reward = property(_reward_table)
+GridMDP.reward_sa = property(_reward_sparse)
 
 
 def _reward_view(mdp: MDP, data: np.ndarray) -> np.ndarray:
     """The dense (S, A, S) table of reward data aligned with ``mdp``'s CSR entries."""
     S, A = mdp.n_states, mdp.n_actions
-    if S * A * S > DENSE_LIMIT:
+    if S * A * S > _storage.DENSE_LIMIT:
         raise ValueError(
             f"reward would be a dense array of shape {(S, A, S)}; use "
             "reward_sa, the scipy.sparse table with the pattern of P_sa"
         )
-    csr = mdp._csr
+    csr = mdp.storage.csr
     r = csr._replace(data=data).dense().reshape(S, A, S)
     r.flags.writeable = False
     return r
 
 
-def _reward_data(mdp: MDP, reward):
+def check_reward_data(mdp: MDP, reward):
     """``r(s, a, s')`` at the stored entries of ``mdp.P_sa``, checked to average to
     ``R``; and the dense table when one was given (else None).
 
@@ -369,7 +378,7 @@ def _reward_data(mdp: MDP, reward):
     (S*A, S) matrix, or the internal aligned form :func:`build` makes.
     """
     S, A = mdp.n_states, mdp.n_actions
-    csr = mdp._csr
+    csr = mdp.storage.csr
     rows = csr.rows()
     dense = None
     if reward is None:
@@ -377,7 +386,7 @@ def _reward_data(mdp: MDP, reward):
     if isinstance(reward, _Aligned):
         data = reward.data
     elif _checks.is_sparse(reward):
-        r = _CSR.from_scipy("reward", reward, (S * A, S)).scipy()
+        r = CSR.from_scipy("reward", reward, (S * A, S)).scipy()
         data = np.asarray(r[rows, csr.indices], dtype=float).ravel()
     else:
         dense = _checks.real_array("reward", reward, (S, A, S))
@@ -417,7 +426,7 @@ def check_reward(mdp: MDP, reward) -> np.ndarray:
         r = np.repeat(np.asarray(mdp.R)[:, :, None], S, axis=2)
         r.flags.writeable = False
         return r
-    data, dense = _reward_data(mdp, reward)
+    data, dense = check_reward_data(mdp, reward)
     return dense if dense is not None else _reward_view(mdp, data)
 
 
@@ -456,7 +465,7 @@ def build(
     cells = layout.cells
     P, R, reward, terminal = _dynamics(layout, step_reward, off_grid_reward, slip)
     return GridMDP(
-        _Sparse(P),
+        P,
         R,
         gamma,
         states=cells,
@@ -563,6 +572,6 @@ def _dynamics(layout: GridLayout, step_reward, off_grid_reward, slip):
     indptr = np.zeros(S * A + 1, dtype=np.int64)
     np.cumsum(live.sum(axis=1), out=indptr[1:])
     data = np.stack(prob, axis=1)[live]
-    P = _CSR.build(indptr, np.stack(key, axis=1)[live], data, (S * A, S))
+    P = CSR.build(indptr, np.stack(key, axis=1)[live], data, (S * A, S))
     reward = np.stack(paid, axis=1)[live] / data
     return P, R, reward, terminal

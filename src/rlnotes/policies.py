@@ -1,7 +1,8 @@
 """Policies of a tabular MDP as (S, A) arrays of probabilities ``pi[s, a] = pi(a|s)``.
 
 A deterministic policy is the special case of one-hot rows. Every function here returns
-a read-only array; ``check_policy`` is the validation every consumer goes through.
+a read-only array; ``check_policy`` (defined with the models, :mod:`rlnotes.models`)
+is the validation every consumer goes through.
 """
 
 from __future__ import annotations
@@ -10,33 +11,24 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from . import _checks
-from .models import MDP, q_from_v
+from .models import MDP, check_policy, q_from_v
+
+__all__ = [
+    "check_policy",
+    "cumulative",
+    "deterministic_policy",
+    "greedy_actions",
+    "greedy_from_q",
+    "greedy_mask",
+    "greedy_policy",
+    "uniform_policy",
+]
 
 
 def _mdp(mdp) -> MDP:
     if not isinstance(mdp, MDP):
         raise TypeError(f"expected an MDP, got {type(mdp).__name__}")
     return mdp
-
-
-def check_policy(mdp: MDP, policy) -> np.ndarray:
-    """``policy`` as a read-only (S, A) array, checked to be a policy of ``mdp``.
-
-    Each row must be a probability distribution over actions, with zero probability
-    on actions that are not allowed in that state.
-    """
-    _mdp(mdp)
-    pi = _checks.real_array("policy", policy, (mdp.n_states, mdp.n_actions))
-    _checks.stochastic_rows("policy", pi, lambda i: repr(mdp.states[i[0]]))
-    bad = (pi > 0) & ~mdp.allowed
-    if bad.any():
-        s, a = np.argwhere(bad)[0]
-        raise ValueError(
-            f"policy gives probability {pi[s, a]:g} to action {mdp.actions[a]!r}, "
-            f"which is not allowed in state {mdp.states[s]!r}"
-        )
-    return pi
 
 
 def cumulative(pi: np.ndarray) -> np.ndarray:
@@ -78,10 +70,10 @@ def greedy_actions(mdp: MDP, Q) -> np.ndarray:
         raise ValueError(f"Q must have shape {shape}, got {Q.shape}")
     if not np.isfinite(Q[mdp.allowed]).all():
         raise ValueError("Q contains NaN or infinite values on available actions")
-    return _greedy_mask(mdp, Q)
+    return greedy_mask(mdp, Q)
 
 
-def _greedy_mask(mdp: MDP, Q: np.ndarray) -> np.ndarray:
+def greedy_mask(mdp: MDP, Q: np.ndarray) -> np.ndarray:
     """:func:`greedy_actions` without the checks, for a ``Q`` an algorithm made."""
     Q = np.where(mdp.allowed, Q, -np.inf)
     best = Q.max(axis=1, keepdims=True)
@@ -124,9 +116,8 @@ def deterministic_policy(mdp: MDP, actions) -> np.ndarray:
         missing = [s for s in mdp.states if s not in actions]
         if missing:
             raise ValueError(f"no action given for states {missing}")
-        extra = [s for s in actions if s not in mdp._state_index]
-        if extra:
-            mdp.index(extra[0])  # raises: unknown state
+        for s in actions:
+            mdp.index(s)  # raises for an unknown state
         actions = [actions[s] for s in mdp.states]
     elif isinstance(actions, str) or not isinstance(actions, Sequence | np.ndarray):
         raise TypeError("actions must be a sequence (one per state) or a mapping")
