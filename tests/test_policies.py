@@ -153,31 +153,6 @@ def test_greedy_tie_tolerance_is_relative_to_the_largest_value():
     assert greedy_actions(mdp, Q)[0].all()
 
 
-def test_cumulative_rows_end_at_exactly_one_and_sample_by_bisection():
-    from bisect import bisect_right
-
-    from rlnotes.policies import cumulative
-
-    # rows that sum to 1 only up to rounding (0.1 * 10 is 0.9999999999999999)
-    pi = np.array([[0.1] * 10, [0.0] * 9 + [1.0], [0.5, 0.0, 0.5] + [0.0] * 7])
-    rows = cumulative(pi)
-    assert rows[:, -1].tolist() == [1.0, 1.0, 1.0]
-    assert (np.diff(rows, axis=1) >= 0).all()
-    assert np.allclose(np.diff(rows, axis=1, prepend=0.0), pi)
-    # a draw u in [0, 1) picks action a with probability pi[s, a]; never a
-    # zero-probability action, even for u just below 1
-    for s, u, a in (
-        (0, 0.0, 0),
-        (0, 0.95, 9),
-        (1, 0.0, 9),
-        (1, 1 - 1e-16, 9),
-        (2, 0.49, 0),
-        (2, 0.5, 2),
-        (2, 1 - 1e-16, 2),
-    ):
-        assert bisect_right(rows[s].tolist(), u) == a
-
-
 # -- tie tolerance at its bounds; deterministic_policy's mappings and strings ----------
 
 

@@ -28,7 +28,8 @@ import gymnasium
 import numpy as np
 
 from . import _checks
-from .policies import check_policy, cumulative
+from ._sampling import cumulative, draws
+from .models import check_policy
 
 #: Wrappers that do not change what an MDPEnv samples (TimeLimit sets the limit).
 _NEUTRAL = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
@@ -150,14 +151,14 @@ class ModelRuns:
         ``k * runs + run`` is episode ``k`` of ``run``) and queue them one by one."""
         rng, M, runs = self.rng, n * self.runs, self.runs
         live = np.arange(M)
-        s = np.searchsorted(self.start_cdf, rng.random(M), side="right")
+        s = draws(self.start_cdf, rng.random(M))
         steps = []  # per time step: the live rows, s, r, s1
         terminated = np.zeros(M, dtype=bool)
         while live.size:
             m = live.size
-            a = (self.pi_cdf[s] <= rng.random(m)[:, None]).sum(axis=1)
+            a = draws(self.pi_cdf[s], rng.random(m))
             row = s * self.n_actions + a
-            k = self.indptr[row] + (self.table[row] <= rng.random(m)[:, None]).sum(1)
+            k = self.indptr[row] + draws(self.table[row], rng.random(m))
             s1 = self.next[k]
             steps.append((live, s, self.payoff[k], s1))
             end = self.terminal[s1]

@@ -35,6 +35,7 @@ from numbers import Real
 import numpy as np
 
 from . import _checks
+from ._sampling import draws
 
 __all__ = [
     "BanditResult",
@@ -258,7 +259,7 @@ def simulate(
             np.exp(z, out=z)  # pi = z / total
             total = z.sum(axis=0)
             u = rng.random(runs) * total  # inverse CDF: the first arm whose
-            A = np.count_nonzero(np.cumsum(z, axis=0) <= u, axis=0)  # cumsum > u
+            A = draws(np.cumsum(z, axis=0).T, u)  # cumsum > u
             np.minimum(A, k - 1, out=A)
         elif c is not None:
             with np.errstate(divide="ignore", invalid="ignore"):

@@ -101,7 +101,6 @@ them).
 
 from __future__ import annotations
 
-import bisect
 import functools
 from collections.abc import Hashable
 from numbers import Integral
@@ -112,6 +111,7 @@ from gymnasium import spaces
 
 from . import examples
 from ._registration import ENV_IDS, register_envs
+from ._sampling import cumulative, cumulative_segments, draw
 from .grid import GridLayout, GridMDP, check_reward, check_reward_data
 from .models import MDP
 
@@ -178,7 +178,7 @@ class MDPEnv(gymnasium.Env):
         self.start = mu
         self.start.flags.writeable = False
         # Cumulative distributions, normalised so the last entry is exactly 1.
-        self._start_cdf = np.cumsum(mu) / mu.sum()
+        self._start_cdf = cumulative(mu)
         # Per-step lookups as Python lists (bisect, list indexing): no numpy call
         # per step for what a table lookup answers.
         self._start_rows = self._start_cdf.tolist()
@@ -192,7 +192,7 @@ class MDPEnv(gymnasium.Env):
         self._indptr = csr.indptr.tolist()
         self._next = csr.indices.tolist()
         self._prob = csr.data.tolist()
-        self._cdf = _row_cdf(csr).tolist()
+        self._cdf = cumulative_segments(csr.indptr, csr.data).tolist()
         self._payoff = np.asarray(self._reward_data).tolist()
         self.observation_space = spaces.Discrete(mdp.n_states)
         self.action_space = spaces.Discrete(mdp.n_actions)
@@ -205,7 +205,7 @@ class MDPEnv(gymnasium.Env):
         return int(s)
 
     def _draw(self, u: float, cdf: list) -> int:
-        return bisect.bisect_right(cdf, u)  # searchsorted(cdf, u, side="right")
+        return draw(cdf, u)  # searchsorted(cdf, u, side="right")
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Start an episode: draw ``S_0`` from the start distribution."""
@@ -246,7 +246,7 @@ class MDPEnv(gymnasium.Env):
         a = self._action(action)
         row = self.s * self.mdp.n_actions + a
         lo, hi = self._indptr[row], self._indptr[row + 1]
-        k = bisect.bisect_right(self._cdf, self.np_random.random(), lo, hi - 1)
+        k = draw(self._cdf, self.np_random.random(), lo, hi - 1)
         s1 = self._next[k]
         self.s, self.lastaction = s1, a
         self._done = self._terminal[s1]
@@ -276,21 +276,6 @@ class MDPEnv(gymnasium.Env):
         if self.lastaction is not None:
             text += f" (after {self.mdp.actions[self.lastaction]!r})"
         return text + "\n"
-
-
-def _row_cdf(csr) -> np.ndarray:
-    """Each row's cumulative sums over its stored entries, divided by the row's
-    total so that the last entry is exactly 1 (rows of unavailable actions stay
-    empty). Summed left to right, as ``numpy.cumsum`` of the dense row would."""
-    counts = np.diff(csr.indptr)
-    cum = np.array(csr.data, dtype=float)
-    for j in range(1, int(counts.max(initial=0))):
-        k = csr.indptr[:-1][counts > j] + j
-        cum[k] = cum[k - 1] + cum[k]
-    nonempty = counts > 0
-    total = np.zeros(len(counts))
-    total[nonempty] = cum[csr.indptr[1:][nonempty] - 1]
-    return cum / np.repeat(total, counts)
 
 
 # --- grid worlds ------------------------------------------------------------------

@@ -7,7 +7,6 @@ computed incrementally after each episode, or with a constant step ``alpha``
 
 from __future__ import annotations
 
-from bisect import bisect_right
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -15,8 +14,8 @@ import numpy as np
 
 from . import _checks
 from ._episodes import ModelRuns, OneRun
+from ._sampling import cumulative, draw
 from .loop import MAX_STEPS, check_max_steps, warn_truncated
-from .policies import cumulative
 
 
 def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
@@ -41,10 +40,10 @@ def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
     else:
         pi = _checks.real_array("policy", policy, (n_states, n_actions))
         _checks.stochastic_rows("policy", pi, lambda i: f"state {i[0]}")
-        rows = cumulative(pi).tolist()  # bisect on lists: searchsorted(side="right")
+        rows = cumulative(pi).tolist()  # draw on lists: searchsorted(side="right")
 
         def act(s):
-            return bisect_right(rows[s], rng.random())
+            return draw(rows[s], rng.random())
 
     if np.ndim(V0) == 0:
         V = np.full(n_states, float(_checks.real_array("V0", V0)))

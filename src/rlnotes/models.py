@@ -37,7 +37,7 @@ from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
-from . import _checks, _toytext, chains
+from . import _checks, _sampling, _toytext, chains
 from ._storage import (
     CSR,
     DENSE_KERNEL_LIMIT,
@@ -238,20 +238,19 @@ class MarkovChain(_Labelled):
             if row is None:
                 row = rows[s] = self._sample_row(s)
             cdf, successors = row
-            s = successors[cdf.searchsorted(rng.random(), side="right")]
+            s = successors[_sampling.draw(cdf, rng.random())]
             path.append(s)
         return [self.states[i] for i in path]
 
-    def _sample_row(self, s: int) -> tuple[np.ndarray, list]:
+    def _sample_row(self, s: int) -> tuple[list, list]:
         """Row ``s``'s cumulative distribution over its successors, for
         :meth:`sample`: the draw of ``rng.choice(S, p=P[s])`` (cumsum, divided by
-        its last entry, one ``rng.random()``, ``searchsorted(side="right")``),
-        numbers for numbers, without choice's per-call checks."""
+        its last entry, one ``rng.random()``, ``searchsorted(side="right")``:
+        :mod:`rlnotes._sampling`), numbers for numbers, without choice's checks."""
         csr = self.storage.csr
         lo, hi = int(csr.indptr[s]), int(csr.indptr[s + 1])
-        cdf = np.cumsum(csr.data[lo:hi])
-        cdf /= cdf[-1]
-        return cdf, csr.indices[lo:hi].tolist()
+        cdf = _sampling.cumulative(csr.data[lo:hi])
+        return cdf.tolist(), csr.indices[lo:hi].tolist()
 
     def distribution(self, k: int, start) -> np.ndarray:
         """The distribution over states after ``k`` steps, ``mu P^k``.

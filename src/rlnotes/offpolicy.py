@@ -25,8 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _checks, blackjack
-from .models import MDP, q_from_v
-from .policies import check_policy, cumulative
+from ._sampling import cumulative, draws
+from .models import MDP, check_policy, q_from_v
 
 __all__ = [
     "ISRuns",
@@ -366,16 +366,14 @@ def behaviour_streams(
     if start >= mdp.n_states or mdp.terminal[start]:
         raise ValueError(f"start must be a non-terminal state index, got {start}")
     rng = np.random.default_rng(seed)
-    B, P = cumulative(b), np.cumsum(mdp.P, axis=2)
+    B, P = cumulative(b), cumulative(mdp.P)
     state = np.full(runs, start)
     left = np.full(runs, episodes)
     cols, steps = [], 0
     while (left > 0).any():
         live = left > 0
-        a = (B[state] < rng.random((runs, 1))).sum(axis=1)
-        a = np.minimum(a, mdp.n_actions - 1)
-        s1 = (P[state, a] < rng.random((runs, 1))).sum(axis=1)
-        s1 = np.minimum(s1, mdp.n_states - 1)
+        a = draws(B[state], rng.random(runs))
+        s1 = draws(P[state, a], rng.random(runs))
         done = mdp.terminal[s1] & live
         cols.append((state, a, mdp.R[state, a], s1, done, live))
         left -= done

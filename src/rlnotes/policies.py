@@ -15,7 +15,6 @@ from .models import MDP, check_policy, q_from_v
 
 __all__ = [
     "check_policy",
-    "cumulative",
     "deterministic_policy",
     "greedy_actions",
     "greedy_from_q",
@@ -29,17 +28,6 @@ def _mdp(mdp) -> MDP:
     if not isinstance(mdp, MDP):
         raise TypeError(f"expected an MDP, got {type(mdp).__name__}")
     return mdp
-
-
-def cumulative(pi: np.ndarray) -> np.ndarray:
-    """Each row of a checked policy ``pi`` summed up, its last entry exactly 1.
-
-    Sampling an action is then one bisection of a uniform draw into the row (the
-    one-run and the ``runs=`` episode samplers both use it).
-    """
-    rows = np.cumsum(pi, axis=1)
-    rows /= rows[:, -1:]
-    return rows
 
 
 def _readonly(pi: np.ndarray) -> np.ndarray:

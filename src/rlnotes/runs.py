@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _checks
+from ._sampling import cumulative, draws
 from .models import MDP
 
 __all__ = ["ControlRuns", "figure_6_5", "q_learning_runs"]
@@ -82,8 +83,7 @@ def q_learning_runs(
     std = np.broadcast_to(_checks.real_array("reward_std", reward_std), (S, A))
     if np.any(std < 0):
         raise ValueError("reward_std must be >= 0")
-    P = mdp.P if mdp.P is not None else mdp.P_sa.toarray().reshape(S, A, S)
-    cdf = np.cumsum(P, axis=2)
+    cdf = cumulative(mdp.P)  # the dense view: models of at most DENSE_LIMIT entries
     allowed, R, gamma, terminal = (
         mdp.allowed,
         np.asarray(mdp.R),
@@ -111,7 +111,7 @@ def q_learning_runs(
             if t == 0:
                 first[i, k] = a
             u = rng.random(len(i))
-            s1 = np.minimum((u[:, None] >= cdf[si, a]).sum(axis=1), S - 1)
+            s1 = draws(cdf[si, a], u)
             r = R[si, a] + std[si, a] * rng.standard_normal(len(i))
             done = terminal[s1]
             ok1 = allowed[s1]
