@@ -58,10 +58,10 @@ def test_envs_of_every_grid_example_pass_the_env_checker(make, cls):
 FRESH = """
 import sys
 {first}
-assert {gym_first} or "gymnasium" not in sys.modules, "rlnotes imported gymnasium"
+assert "rlnotes/Maze-5x5-v0" in gymnasium.registry, "not registered on import"
 for heavy in ("matplotlib", "scipy", "pandas", "rlnotes.envs", "rlnotes.dp"):
     assert heavy not in sys.modules, heavy + " imported by import rlnotes"
-import gymnasium
+assert not any(getattr(f, "rlnotes_hook", 0) for f in sys.meta_path), "import hook"
 env = gymnasium.make("rlnotes/Maze-5x5-v0")
 assert env.spec.max_episode_steps == 200
 assert sorted(rlnotes.envs.ENV_IDS) == sorted(
@@ -72,16 +72,32 @@ print("ok")
 
 
 @pytest.mark.parametrize("gym_first", [False, True])
-def test_import_rlnotes_registers_without_importing_gymnasium(gym_first):
-    # A fresh interpreter: `import rlnotes` loads the models only, and the ids are
-    # registered as soon as gymnasium is imported, before or after rlnotes.
-    first = "import gymnasium\nimport rlnotes" if gym_first else "import rlnotes"
-    code = FRESH.format(first=first, gym_first=gym_first)
+def test_import_rlnotes_registers_by_string_entry_point(gym_first):
+    # A fresh interpreter: `import rlnotes` registers the ids (entry points as
+    # strings: rlnotes.envs is imported only when an env is made), before or
+    # after gymnasium is imported.
+    order = ["import gymnasium", "import rlnotes"]
+    code = FRESH.format(first="\n".join(order if gym_first else order[::-1]))
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=False
     )
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"
+
+
+def test_gymnasium_imports_the_package_for_a_module_qualified_id():
+    # gymnasium's own "module:id" form registers without `import rlnotes` first.
+    code = (
+        "import gymnasium\n"
+        "assert 'rlnotes/Maze-5x5-v0' not in gymnasium.registry\n"
+        "env = gymnasium.make('rlnotes:rlnotes/Maze-5x5-v0')\n"
+        "print(env.spec.id, env.spec.max_episode_steps)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=False
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "rlnotes/Maze-5x5-v0 200"
 
 
 def test_registration_is_idempotent():

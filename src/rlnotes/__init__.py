@@ -3,12 +3,13 @@
 The core is the tabular model (``MarkovChain``, ``MRP``, ``MDP``); dynamic
 programming (:mod:`rlnotes.dp`) and the classic examples (:mod:`rlnotes.examples`)
 are built on it. Importing the package registers its gymnasium environments
-(:mod:`rlnotes.envs`), e.g. ``gymnasium.make("rlnotes/Maze-5x5-v0")``: at once if
-gymnasium is already imported, otherwise as soon as it is.
+(:mod:`rlnotes.envs`) by string entry point, e.g.
+``gymnasium.make("rlnotes/Maze-5x5-v0")``; ``gymnasium.make("rlnotes:rlnotes/...")``
+works even before ``import rlnotes``.
 
-``import rlnotes`` loads the models only; every submodule (``rl.dp``,
-``rl.plotting`` and with it matplotlib, ``rl.envs`` and with it gymnasium, ...)
-is imported on first use, so that the import stays fast.
+``import rlnotes`` loads the models and gymnasium's registry only; every submodule
+(``rl.dp``, ``rl.plotting`` and with it matplotlib, ``rl.envs``, ...) is imported
+on first use, so that the import stays fast.
 """
 
 import importlib
@@ -85,7 +86,7 @@ _LAZY = (
     "wrappers",
 )
 
-_registration.register_when_imported()
+_registration.register_envs()
 
 
 def __getattr__(name: str):

@@ -5,9 +5,8 @@ The dynamics of every environment here *are* an :class:`~rlnotes.models.MDP`:
 ``r(s, a, s')``, so dynamic programming solves exactly the model an agent learns
 from. :class:`MDPEnv` wraps any MDP; :class:`GridWorldEnv` adds pictures and
 ``(row, col)`` observations for grids built by :mod:`rlnotes.grid`. Importing
-:mod:`rlnotes` registers the environments below with gymnasium, as soon as
-gymnasium is imported (or let gymnasium import it:
-``gymnasium.make("rlnotes:rlnotes/Maze-5x5-v0")``).
+:mod:`rlnotes` registers the environments below with gymnasium by string entry
+point (or let gymnasium import it: ``gymnasium.make("rlnotes:rlnotes/Maze-5x5-v0")``).
 
 Common behaviour
 ----------------
@@ -465,5 +464,5 @@ class RandomWalkEnv(MDPEnv):
 
 
 # The registered ids and their registration live in ._registration, so that
-# ``import rlnotes`` registers them without importing gymnasium (or this module).
+# ``import rlnotes`` registers them without importing this module.
 register_envs()
