@@ -23,24 +23,22 @@ LAYERS = [
     ["_checks"],
     ["_sampling", "_storage", "_toytext", "_registration", "chains", "returns"],
     ["schedules", "loop"],
-    ["models", "bandits", "blackjack"],
-    ["policies", "grid", "batch"],
+    ["models", "bandits"],
+    ["policies", "grid"],
     ["dp", "examples"],
-    ["envs", "agents", "offpolicy", "runs"],
+    ["envs", "agents", "runs"],
     ["_episodes", "wrappers", "traces", "planning", "fa"],
     ["mc"],
-    ["td"],
-    ["helpers", "plotting", "plotting.*", "grading", "grading.*", "grade"],
+    ["td", "batch", "blackjack"],
+    ["offpolicy", "helpers"],
+    ["plotting", "plotting.*", "grading", "grading.*", "grade"],
     ["__init__"],
 ]
 
 
 #: Private names still imported across modules, to be removed by the work named
 #: (the test fails once such an import is gone, so that the entry goes with it).
-ALLOWED_PRIVATE = {
-    # issue 18 item 3, prediction part: one MC/TD core (branch predict)
-    ("td", "mc"): {"_check", "_prepare", "_source"},
-}
+ALLOWED_PRIVATE: dict[tuple[str, str], set[str]] = {}
 
 
 def module_name(path: Path) -> str:
