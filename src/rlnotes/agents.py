@@ -33,6 +33,13 @@ from numbers import Real
 import numpy as np
 
 from . import _checks
+from .control import (
+    epsilon_greedy_probabilities,
+    expected_sarsa_target,
+    move,
+    q_learning_target,
+    sarsa_target,
+)
 from .grid import ACTIONS
 from .returns import returns
 from .schedules import Constant, ExponentialDecay, LinearDecay, as_schedule
@@ -244,9 +251,7 @@ class TabularAgent:
 
     def _probabilities(self, q: np.ndarray) -> np.ndarray:
         """pi(.|s) of the epsilon-greedy policy, the greedy share split among ties."""
-        best = q == max(q.tolist())
-        ties = np.count_nonzero(best)
-        return self._epsilon / self.n_actions + (1 - self._epsilon) * best / ties
+        return epsilon_greedy_probabilities(q, self._epsilon)
 
     def policy(self, s) -> np.ndarray:
         """``pi(.|s)``: the probability of each action under the current epsilon.
@@ -297,8 +302,7 @@ class TabularAgent:
         raise NotImplementedError
 
     def _move(self, Q: QTable, s, a: int, target: float, alpha: float) -> None:
-        q = Q.row(s)  # Q[s]
-        q[a] += alpha * (target - q[a])
+        move(Q.row(s), a, target, alpha)  # Q[s][a] += alpha (target - Q[s][a])
 
     def end_episode(self) -> None:
         """Close the episode: drop the pending action and traces, advance epsilon.
@@ -324,7 +328,7 @@ class QLearningAgent(TabularAgent):
     """
 
     def _update(self, s, a, r, s1, t):
-        target = r if t else r + self.discount * _max(self.Q.peek(s1))
+        target = q_learning_target(r, self.discount, self.Q.peek(s1), t)
         self._move(self.Q, s, a, target, self.lr)
 
 
@@ -342,7 +346,8 @@ class SarsaAgent(TabularAgent):
     """
 
     def _update(self, s, a, r, s1, t):
-        target = r if t else r + self.discount * self.Q.peek(s1)[self._next_action(s1)]
+        a1 = None if t else self._next_action(s1)
+        target = sarsa_target(r, self.discount, self.Q.peek(s1), a1, t)
         self._move(self.Q, s, a, target, self.lr)
 
 
@@ -351,7 +356,7 @@ class ExpectedSarsaAgent(TabularAgent):
 
     def _update(self, s, a, r, s1, t):
         q1 = self.Q.peek(s1)
-        target = r if t else r + self.discount * self._probabilities(q1) @ q1
+        target = expected_sarsa_target(r, self.discount, q1, self._epsilon, t)
         self._move(self.Q, s, a, target, self.lr)
 
 
@@ -369,7 +374,8 @@ class DoubleQLearningAgent(TabularAgent):
 
     def _update(self, s, a, r, s1, t):
         A, B = (self.QA, self.QB) if self.rng.random() < 0.5 else (self.QB, self.QA)
-        target = r if t else r + self.discount * B.peek(s1)[self._argmax(A.peek(s1))]
+        a1 = None if t else self._argmax(A.peek(s1))  # A picks, B evaluates
+        target = sarsa_target(r, self.discount, B.peek(s1), a1, t)
         self._move(A, s, a, target, self.lr)
         self.Q[s][a] = (self.QA[s][a] + self.QB[s][a]) / 2
 

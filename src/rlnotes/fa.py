@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _checks
+from .control import greedy
 
 __all__ = [
     "BAIRD_W0",
@@ -471,12 +472,6 @@ class MountainCarRuns:
     coder: TileCoder
 
 
-def _greedy(q: np.ndarray, rng) -> np.ndarray:
-    """The maximising action of each row of ``q``, ties broken at random."""
-    best = q == q.max(axis=1, keepdims=True)
-    return np.argmax(np.where(best, rng.random(q.shape), -1.0), axis=1)
-
-
 def sarsa_mountain_car(
     alphas: Sequence[float] = (0.1 / 8, 0.2 / 8, 0.5 / 8),
     runs: int = 10,
@@ -531,7 +526,7 @@ def sarsa_mountain_car(
     pos = rng.uniform(-0.6, -0.4, n)
     vel = np.zeros(n)
     tiles = state(pos, vel)
-    A = _greedy(w[base3 + tiles[:, None, :]].sum(axis=2), rng)
+    A = greedy(w[base3 + tiles[:, None, :]].sum(axis=2), rng)
     for m, k in enumerate(marks):
         if k == 0:
             shots[:, m] = [snapshot(r) for r in watched]
@@ -544,7 +539,7 @@ def sarsa_mountain_car(
         done |= t >= max_steps
         tiles1 = state(pos, vel)
         q1 = w[base3 + tiles1[:, None, :]].sum(axis=2)
-        A1 = _greedy(q1, rng)
+        A1 = greedy(q1, rng)
         target = np.where(done, -1.0, q1[rows, A1] - 1.0)
         w[sa] += ((lr * live) * (target - q_sa))[:, None]
         if done.any():
@@ -561,7 +556,7 @@ def sarsa_mountain_car(
             t[fresh] = 0
             tiles1[fresh] = state(pos[fresh], vel[fresh])
             q_new = w[base3[fresh] + tiles1[fresh][:, None, :]].sum(axis=2)
-            A1[fresh] = _greedy(q_new, rng)
+            A1[fresh] = greedy(q_new, rng)
         tiles, A = tiles1, A1
     return MountainCarRuns(
         alphas, steps.reshape(alphas.size, runs, episodes), marks, shots, coder

@@ -37,6 +37,7 @@ import numpy as np
 
 from . import _checks
 from .agents import QLearningAgent, state_key
+from .control import greedy_from, move, q_learning_target
 from .grid import GridMDP
 
 __all__ = [
@@ -488,20 +489,15 @@ def _run_rows(
             nxt, rew, term = tables[phase]
         i, si, m = live, s[live], live.size
         row = base[i] + si
-        q = Q2[row]
-        best = q == q.max(axis=1, keepdims=True)
         u = rng.random((m, A + 1))  # tie breaking, and the last column: explore?
-        a = np.argmax(np.where(best, u[:, :A], -1.0), axis=1)
+        a = greedy_from(Q2[row], u[:, :A])
         explore = u[:, A] < epsilon  # then u / epsilon is uniform on [0, 1)
         if explore.any():
             a[explore] = (u[explore, A] * (A / epsilon)).astype(np.int64)
         s1, r = nxt[si, a], rew[si, a]
         done = term[s1]
         f = row * A + a
-        target = r + gamma * Q2[base[i] + s1].max(axis=1)
-        if done.any():
-            target[done] = r[done]
-        Q[f] += alpha * (target - Q[f])
+        move(Q, f, q_learning_target(r, gamma, Q2[base[i] + s1], done), alpha)
         model_next[f], model_reward[f], last[f] = s1, r, t + 1
         tried[row, a] = True
         new = ~seen[row]
@@ -529,11 +525,8 @@ def _run_rows(
             width = np.searchsorted(-n_row[p], -np.arange(n), side="left")
             for j in range(n):
                 k = width[j]  # the rows that make a j-th update
-                f = fp[j, :k]
-                qf = Q[f]
-                Q[f] = qf + alpha * (
-                    reward[j, :k] + gamma * Q2[nrow[j, :k]].max(axis=1) - qf
-                )
+                target = q_learning_target(reward[j, :k], gamma, Q2[nrow[j, :k]], False)
+                move(Q, fp[j, :k], target, alpha)
         if steps is not None:
             rewards[i, t] = r
         length[i] += 1
