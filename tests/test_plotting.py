@@ -243,3 +243,14 @@ def test_figures_are_deterministic():
         return out.getvalue()
 
     assert svg() == svg()
+
+
+def test_path_updates_draws_the_path_and_one_arrow_per_pair():
+    out = rl.experiments.figure_7_4(ns=(1, 10))
+    ax = rl.plotting.path_updates(out.mdp, out.path, out.updated[10])
+    (line,) = ax.lines
+    assert len(line.get_xdata()) == len(out.path)
+    arrows = sum(len(q.get_offsets()) for q in ax.collections)
+    assert arrows == len(out.updated[10])
+    assert {t.get_text() for t in ax.texts} == {"S", "G"}
+    plt.close(ax.figure)

@@ -136,9 +136,10 @@ def control_runs(
         fresh = np.flatnonzero(length[i] == 0)
         if on_policy:  # A was drawn with the last update, except at the start
             a = pending[i]
-            j, sj = i[fresh], si[fresh]
-            ok = None if mask is None else mask[sj]
-            a[fresh] = epsilon_greedy(tables[0][j, sj], epsilon, rng, ok)
+            if fresh.size:
+                j, sj = i[fresh], si[fresh]
+                ok = None if mask is None else mask[sj]
+                a[fresh] = epsilon_greedy(tables[0][j, sj], epsilon, rng, ok)
         else:
             q = tables[0][i, si] if not double else tables[0][i, si] + tables[1][i, si]
             a = epsilon_greedy(q, epsilon, rng, None if mask is None else mask[si])

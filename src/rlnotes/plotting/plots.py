@@ -5,7 +5,7 @@ Each takes ``ax=`` (default: a new figure) and returns the Axes.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from types import MappingProxyType
 
 import matplotlib as mpl
@@ -296,6 +296,46 @@ def policy_arrows(
                 pivot=pivot,
                 color=color,
             )
+    return ax
+
+
+def path_updates(
+    mdp,
+    path: Sequence,
+    pairs: Sequence = (),
+    *,
+    moves: Mapping = GRID_MOVES,
+    color="C3",
+    ax=None,
+):
+    """One episode on a grid MDP: the ``path`` of cells taken, and an arrow for
+    each ``(state index, action)`` in ``pairs`` (e.g. the pairs an update changed,
+    :func:`rlnotes.experiments.figure_7_4`). ``S`` and ``G`` label the first and
+    last cell; walls are grey.
+    """
+    ax = _axes(ax)
+    shape = mdp.layout.shape
+    grid = np.full(shape, np.nan)
+    for cell in mdp.states:
+        grid[_cell(cell, shape)] = 1.0
+    ax.imshow(
+        np.ma.masked_invalid(grid),
+        cmap=plt.get_cmap("Greys").with_extremes(bad="lightgrey"),
+        vmin=0,
+        vmax=8,
+    )
+    cells = np.array([_cell(c, shape) for c in path], dtype=float)
+    ax.plot(cells[:, 1], cells[:, 0], color="grey", linewidth=1.2, marker=".")
+    for (row, col), text in ((cells[0], "S"), (cells[-1], "G")):
+        ax.text(col, row, text, ha="center", va="center", fontweight="bold")
+    if pairs:
+        arrows: dict = {}
+        for s, a in pairs:
+            row = arrows.setdefault(mdp.states[s], np.zeros(mdp.n_actions))
+            row[a] = 1.0
+        policy_arrows(arrows, shape, moves=moves, color=color, ax=ax)
+    ax.set_xticks(range(shape[1]))
+    ax.set_yticks(range(shape[0]))
     return ax
 
 
