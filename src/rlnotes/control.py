@@ -46,7 +46,7 @@ def greedy_from(q: np.ndarray, u: np.ndarray) -> np.ndarray:
     [2, 0]
     """
     best = q == q.max(axis=-1, keepdims=True)
-    return np.argmax(np.where(best, u, -1.0), axis=-1)
+    return np.where(best, u, -1.0).argmax(axis=-1)
 
 
 def greedy(q: np.ndarray, rng: np.random.Generator, allowed=None) -> np.ndarray:
@@ -80,7 +80,7 @@ def epsilon_greedy(
     n, A = q.shape
     explore = rng.random(n) < epsilon
     draw = rng.random(n)
-    e = np.flatnonzero(explore)
+    e = explore.nonzero()[0]
     if allowed is None:
         a[e] = (draw[e] * A).astype(int)
     else:

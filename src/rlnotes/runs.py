@@ -70,17 +70,19 @@ def control_runs(
     ``method`` is one of :data:`METHODS`: Q-learning (S&B 6.8), Double Q-learning
     (S&B 6.10: tables A and B swapped at random, A picks, B evaluates), SARSA (S&B
     6.7: ``A'`` drawn epsilon-greedily in ``S'`` and taken next) or Expected SARSA
-    (S&B 6.9), with the targets of :mod:`rlnotes.control`, the ones the agents of
-    :mod:`rlnotes.agents` use. Each run starts from ``Q = 0`` and plays
-    ``episodes`` episodes from state index ``start``, acting epsilon-greedily
-    among ``mdp.allowed`` actions (in the mean of both tables for Double
-    Q-learning), ties at random; maxima over allowed actions, no bootstrap after a
-    terminal state. ``alpha`` is a number or one per run. Rewards are ``R[s, a]``
-    plus Gaussian noise of standard deviation ``reward_std`` (a number or an (S, A)
-    array, as :class:`rlnotes.wrappers.RewardNoise`). Episodes are cut after
-    ``max_steps`` steps. With ``together`` all runs play episode ``k`` at once
-    (the runs that have ended it wait); otherwise each run starts its next episode
-    as soon as one ends, which makes fewer loop steps when episode lengths vary.
+    (S&B 6.9; it needs every action allowed), with the targets of
+    :mod:`rlnotes.control`, the ones the agents of :mod:`rlnotes.agents` use.
+
+    Each run starts from ``Q = 0`` and plays ``episodes`` episodes from state
+    index ``start``, acting epsilon-greedily among ``mdp.allowed`` actions (in
+    the mean of both tables for Double Q-learning), ties at random; maxima over
+    allowed actions, no bootstrap after a terminal state. ``alpha`` is a number
+    or one per run. Rewards are ``R[s, a]`` plus Gaussian noise of standard
+    deviation ``reward_std`` (a number or an (S, A) array, as
+    :class:`rlnotes.wrappers.RewardNoise`). Episodes are cut after ``max_steps``
+    steps. With ``together`` all runs play episode ``k`` at once (the runs that
+    have ended it wait); otherwise each run starts its next episode as soon as
+    one ends, which makes fewer loop steps when episode lengths vary.
 
     >>> import gymnasium as gym
     >>> import rlnotes as rl
@@ -133,7 +135,7 @@ def control_runs(
     live = every
     while live.size:
         i, si = live, s[live]
-        fresh = np.flatnonzero(length[i] == 0)
+        fresh = (length[i] == 0).nonzero()[0]
         if on_policy:  # A was drawn with the last update, except at the start
             a = pending[i]
             if fresh.size:
@@ -176,14 +178,16 @@ def control_runs(
         end = done | (length[i] >= max_steps)
         s[i] = np.where(end, start, s1)
         e = i[end]
-        steps[e, episode[e]], total[e, episode[e]] = length[e], gain[e]
-        episode[e] += 1
-        length[e], gain[e] = 0, 0.0
+        if e.size:
+            k = episode[e]
+            steps[e, k], total[e, k] = length[e], gain[e]
+            episode[e] = k + 1
+            length[e], gain[e] = 0, 0.0
         if together:  # the others wait until every run has ended this episode
             live = i[~end]
             if live.size == 0:
                 live = every if episode[0] < episodes else every[:0]
-        else:  # a run that ended an episode starts its next one at once
+        elif e.size:  # a run that ended an episode starts its next one at once
             live = i[episode[i] < episodes]
     Q = tables[0] if not double else (tables[0] + tables[1]) / 2
     return ControlRuns(first, steps, Q, total)
