@@ -21,7 +21,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "rlnotes"
 #: of the grading subpackage; ``__init__`` is the package itself.
 LAYERS = [
     ["_checks"],
-    ["_sampling", "_storage", "_toytext", "_registration", "chains", "returns"],
+    ["_sampling", "_storage", "_toytext", "_registration", "chains", "returns", "control"],
     ["schedules", "loop"],
     ["models", "bandits"],
     ["policies", "grid"],
@@ -31,6 +31,7 @@ LAYERS = [
     ["mc"],
     ["td", "batch", "blackjack"],
     ["offpolicy", "helpers"],
+    ["experiments"],
     ["plotting", "plotting.*", "grading", "grading.*", "grade"],
     ["__init__"],
 ]
