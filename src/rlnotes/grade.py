@@ -1,10 +1,13 @@
-"""The assignment's autograder: ``python -m rlnotes.grade my_agent.py``.
+"""The autograder: ``python -m rlnotes.grade my_agent.py`` (chapter 8's assignment)
+and ``python -m rlnotes.grade PROJECT file.py`` for the other chapters' projects.
 
 Chapter 8's project (:mod:`rlnotes.grading.assignment`): the student's file runs
 in a sandboxed child process (:mod:`rlnotes.grading.sandbox`), the update rules
 are checked with scripted transitions (:mod:`rlnotes.grading.rules`) and the
 behaviour on three grids (:mod:`rlnotes.grading.behaviour`). ``python -m
-rlnotes.grade --help`` prints the contract and every criterion.
+rlnotes.grade --help`` prints the contract and every criterion. The projects of
+:data:`PROJECTS` (:mod:`rlnotes.grading.functions`: the student writes one
+function) have their own contract: ``python -m rlnotes.grade PROJECT --help``.
 """
 
 from __future__ import annotations
@@ -12,13 +15,17 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .grading import functions, mrp_values
 from .grading.assignment import AGENTS, NEED, SEEDS, grade
 from .grading.behaviour import SAFE_EDGE
 from .grading.report import Criterion, Report
 from .grading.rules import CASES, SETTINGS, TOLERANCE
 from .grading.sandbox import Limits
 
-__all__ = ["Criterion", "Report", "grade", "main"]
+__all__ = ["PROJECTS", "Criterion", "Report", "grade", "main"]
+
+#: The graded projects besides chapter 8's: ``python -m rlnotes.grade NAME file.py``.
+PROJECTS = {p.name: p for p in [mrp_values.PROJECT]}
 
 CONTRACT = f"""\
 the contract:
@@ -71,12 +78,69 @@ the sandbox:
   you, with your rights. Exit code 0 if every criterion passes, else 1.
 """
 
+SANDBOX = f"""\
+the sandbox:
+  Your file runs in a child process, in an empty temporary directory with a
+  clean environment, with limits on CPU time, memory ({Limits.memory} MB), output
+  ({Limits.output} kB) and wall-clock time (--time-limit, --call-limit). The grader
+  keeps the hidden cases and the expected answers; only numbers, lists and arrays
+  pass between it and your function. What the file prints is not shown. As root
+  (CI) the child runs as user nobody. Exit code 0 if every criterion passes.
+"""
+
+PROJECT_LIST = (
+    "other chapters' projects: python -m rlnotes.grade PROJECT FILE\n"
+    + "".join(
+        f"  {name:<14}{p.title} ({p.function}({', '.join(p.params)}))\n"
+        for name, p in PROJECTS.items()
+    )
+    + "  python -m rlnotes.grade PROJECT --help prints a project's contract."
+)
+
+
+def project_main(project: functions.Project, argv: list[str]) -> int:
+    """``python -m rlnotes.grade PROJECT FILE [options]``: the report; 0 or 1."""
+    parser = argparse.ArgumentParser(
+        prog=f"python -m rlnotes.grade {project.name}",
+        description=f"Grade the project {project.name} ({project.title}).",
+        epilog=project.contract + "\n" + SANDBOX,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("file", help=f"your .py file with {project.function}")
+    parser.add_argument(
+        "--time-limit",
+        type=float,
+        default=project.limits.total,
+        help=f"seconds for the whole run (default {project.limits.total:g})",
+    )
+    parser.add_argument(
+        "--call-limit",
+        type=float,
+        default=project.limits.call,
+        help=f"seconds for any one call (default {project.limits.call:g})",
+    )
+    args = parser.parse_args(argv)
+    try:
+        limits = Limits(total=args.time_limit, call=args.call_limit)
+    except ValueError as err:
+        parser.error(str(err))
+    report = functions.grade(project, args.file, limits=limits, stream=sys.stdout)
+    return 0 if report.passed else 1
+
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m rlnotes.grade FILE [options]``: print the report, return 0 or 1."""
+    """``python -m rlnotes.grade FILE [options]``: print the report, return 0 or 1.
+
+    ``python -m rlnotes.grade PROJECT FILE`` grades a project of :data:`PROJECTS`.
+    """
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in PROJECTS:
+        return project_main(PROJECTS[argv[0]], argv[1:])
     parser = argparse.ArgumentParser(
         prog="python -m rlnotes.grade",
-        description="Grade chapter 8's SARSA and Q-learning agents.",
+        usage="python -m rlnotes.grade [PROJECT] FILE [options]",
+        description="Grade chapter 8's SARSA and Q-learning agents (FILE alone), or "
+        "another chapter's project.\n\n" + PROJECT_LIST,
         epilog=CONTRACT,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

@@ -5,6 +5,10 @@ the resource limits, import the submission, then answer one JSON command per lin
 read from CMD_FD with one JSON reply per line on REPLY_FD, until the pipe closes.
 The submission's own output (fds 1 and 2) goes to the file the parent opened.
 Replies: ``{"ok": value}``, or ``{"error": message}`` when the submission raised.
+
+Function projects (``function``, ``call``): arguments and results are plain data
+only, numbers, lists and arrays, an array sent as ``{"array": nested list}``;
+anything else the submission returns is described (``{"bad": ...}``), never sent.
 """
 
 import importlib.util
@@ -61,6 +65,33 @@ def action(value):
     if isinstance(value, bool) or not isinstance(value, Integral):
         return {"illegal": repr(value)[:80]}
     return int(value)
+
+
+def decode(value):
+    """An argument of ``call``: ``{"array": ...}`` becomes a float numpy array."""
+    if isinstance(value, dict):
+        import numpy as np
+
+        return np.array(value["array"], dtype=float)
+    return value
+
+
+def encode(value, depth: int = 0):
+    """A result as plain data: arrays ``{"array": list}``, numbers, lists of them."""
+    numpy = sys.modules.get("numpy")
+    if numpy is not None and isinstance(value, numpy.ndarray):
+        if value.dtype.kind not in "biuf":
+            return {"bad": f"an array of dtype {value.dtype}"}
+        return {"array": value.tolist()}
+    if numpy is not None and isinstance(value, numpy.generic):
+        value = value.item()
+    if isinstance(value, bool | Integral):
+        return int(value)
+    if isinstance(value, Real):
+        return float(value)
+    if isinstance(value, list | tuple) and depth < 3:
+        return [encode(v, depth + 1) for v in value]
+    return {"bad": f"{type(value).__name__} {repr(value)[:60]}"}
 
 
 def check_api(cls, injected=()) -> list:
@@ -120,6 +151,41 @@ class Server:
             for k, v in vars(self.module).items()
             if inspect.isclass(v) and getattr(v, "__module__", "") == "submission"
         )
+
+    def functions(self):
+        return sorted(
+            k
+            for k, v in vars(self.module).items()
+            if inspect.isfunction(v) and getattr(v, "__module__", "") == "submission"
+        )
+
+    def function(self, name, params, keywords):
+        """Whether ``name(*params, **keywords)`` is a call the file's function takes."""
+        function = getattr(self.module, name, None)
+        if not callable(function) or inspect.isclass(function):
+            return {"missing": True, "functions": self.functions()}
+        try:
+            signature = inspect.signature(function)
+        except (TypeError, ValueError):
+            return {"problems": []}
+        try:
+            signature.bind(*params, **{k: None for k in keywords})
+        except TypeError:
+            call = ", ".join([*params, *(f"{k}=..." for k in keywords)])
+            return {
+                "problems": [f"{name}{signature} cannot be called as {name}({call})"]
+            }
+        return {"problems": []}
+
+    def modules(self, names):
+        """Which of the packages ``names`` the submission has imported."""
+        return [n for n in names if n in sys.modules]
+
+    def call(self, name, args, kwargs):
+        """``name(*args, **kwargs)`` with arrays decoded; the result as plain data."""
+        args = [decode(a) for a in args]
+        kwargs = {k: decode(v) for k, v in kwargs.items()}
+        return encode(getattr(self.module, name)(*args, **kwargs))
 
     def api(self, name):
         cls = getattr(self.module, name, None)

@@ -24,10 +24,8 @@ The submission runs in a :class:`~rlnotes.grading.sandbox.Sandbox`.
 
 from __future__ import annotations
 
-import linecache
 import re
 import tempfile
-import types
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TextIO
@@ -37,6 +35,7 @@ from .behaviour import IllegalAction, assignment_tasks, run
 from .report import Report
 from .rules import CASES, check
 from .sandbox import Limits, Sandbox, SandboxError, Stopped, SubmissionError
+from .source import file_problem, submission
 
 __all__ = ["AGENTS", "KINDS", "NEED", "SEEDS", "grade"]
 
@@ -145,28 +144,6 @@ class _Handle:
         )
 
 
-def _source_file(module: types.ModuleType, names, folder: Path) -> Path:
-    """A file with the code that defines ``names`` in ``module`` (e.g. a notebook).
-
-    A module with a ``__file__`` is that file; otherwise the source of the cells
-    (code objects of the classes' methods) that define the classes, in order.
-    """
-    if getattr(module, "__file__", None) and Path(module.__file__).is_file():
-        return Path(module.__file__)
-    files: list[str] = []
-    for name in names:
-        cls = getattr(module, name, None)
-        for klass in getattr(cls, "__mro__", ())[:-1]:
-            for value in vars(klass).values():
-                code = getattr(value, "__code__", None)
-                if code is not None and code.co_filename not in files:
-                    files.append(code.co_filename)
-    lines = [line for f in files for line in [*linecache.getlines(f), "\n"]]
-    path = folder / "submission.py"
-    path.write_text("".join(lines), encoding="utf-8")
-    return path
-
-
 def grade(
     source,
     *,
@@ -241,16 +218,7 @@ def grade(
     lr = _checks.unit_interval("lr", lr, open_low=True)
     discount = _checks.unit_interval("discount", discount)
     with tempfile.TemporaryDirectory(prefix="rlnotes-grade-") as folder:
-        if isinstance(source, types.ModuleType):
-            name = source.__name__
-            path = _source_file(source, agents, Path(folder))
-        elif isinstance(source, str | Path):
-            path = Path(source)
-            name = path.name
-        else:
-            raise TypeError(
-                f"source must be a path to a .py file or a module, got {source!r}"
-            )
+        path, name = submission(source, agents, Path(folder))
         report = Report(name, stream=stream)
         report.start(
             [
@@ -263,9 +231,8 @@ def grade(
                 "",
             ]
         )
-        if not path.is_file() or path.suffix != ".py":
-            why = f"no such file: {path}" if not path.is_file() else (
-                f"expected a .py file, got {path.name}")  # fmt: skip
+        why = file_problem(path)
+        if why:
             report.add("", "import", False, why)
             report.finish()
             return report

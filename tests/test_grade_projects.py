@@ -1,0 +1,148 @@
+"""The other chapters' graded projects (``python -m rlnotes.grade PROJECT file.py``).
+
+Every file of tests/submissions/<project>/ is graded by the real grader in its
+sandbox, with its expected verdict and, for a failure, a fragment of the message
+of each criterion that must fail.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rlnotes import grade
+from rlnotes.grading import functions, mrp_values
+from rlnotes.grading.sandbox import Limits
+
+SUBMISSIONS = Path(__file__).parent / "submissions"
+LIMITS = Limits(total=20, call=3)
+
+# project -> file -> (passes?, {criterion: message fragment})
+EXPECTED = {
+    "mrp-values": {
+        "solve.py": (True, {}),
+        "iterate.py": (True, {}),
+        "in_place.py": (True, {}),
+        "ignores_gamma.py": (False, {
+            "student MRP": "it matches gamma = 0.9: is gamma used?",
+            "gamma < 1": "random case 2 (2 states, gamma=0): expected V = ",
+            "gamma = 1": "it matches gamma = 0.9",
+        }),
+        "forgets_r.py": (False, {
+            "student MRP": "V = 0: is R used?",
+            "gamma < 1": "V = 0: is R used?",
+        }),
+        "transposed.py": (False, {
+            "student MRP": "P is transposed",
+            "gamma < 1": "P is transposed",
+            "gamma = 1": "got [",
+        }),
+        "too_few_sweeps.py": (False, {
+            "student MRP": "it equals V_20, 20 sweeps from V = 0: stopped too early",
+            "gamma < 1": "random case 6 (10 states, gamma=0.99): expected V = [44.75",
+            "gamma = 1": "stopped too early",
+        }),
+        "singular.py": (False, {
+            "student MRP": "student MRP, gamma=1: mrp_values(P, R, 1): LinAlgError: "
+            "Singular matrix (line 7",
+            "gamma = 1": "LinAlgError",
+        }),
+        "student_only.py": (False, {
+            "student MRP": "student MRP, gamma=0.5: expected V = [-2.9082",
+            "gamma < 1": "got [0.0000",
+        }),
+        "uses_package.py": (False, {
+            "own code": "the file uses rlnotes",
+        }),
+        "returns_string.py": (False, {
+            "student MRP": "returned str 'V = R + gamma P V', not numbers or arrays",
+        }),
+        "wrong_name.py": (False, {
+            "API": "function mrp_values not found (functions in the file: mrp_value)",
+        }),
+        "hangs.py": (False, {
+            "runs": "student MRP, gamma=0.5: mrp_values(P, R, 0.5): no answer within "
+            "3 s",
+        }),
+    },
+}  # fmt: skip
+
+CASES = [(p, name) for p, files in EXPECTED.items() for name in sorted(files)]
+
+
+@pytest.mark.parametrize("project", sorted(EXPECTED))
+def test_every_submission_has_an_expectation(project):
+    files = sorted(p.name for p in (SUBMISSIONS / project).glob("*.py"))
+    assert sorted(EXPECTED[project]) == files
+
+
+@pytest.mark.parametrize(("project", "name"), CASES)
+def test_submission_verdict_and_message(project, name):
+    passes, messages = EXPECTED[project][name]
+    report = functions.grade(
+        grade.PROJECTS[project], SUBMISSIONS / project / name, limits=LIMITS
+    )
+    text = report.text()
+    assert report.passed is passes, text
+    found = {c.name: c for c in report.criteria}
+    for key, fragment in messages.items():
+        assert key in found and not found[key].passed, text
+        assert fragment in " ".join([found[key].detail, *found[key].notes]), text
+    assert all(c.detail for c in report.criteria if not c.passed)
+
+
+def test_the_command_line_runs_a_project_and_lists_them(capsys):
+    path = SUBMISSIONS / "mrp-values" / "solve.py"
+    assert grade.main(["mrp-values", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("rlnotes.grade mrp-values: solve.py")
+    assert out.rstrip().endswith("RESULT: PASS (all 6 criteria)")
+    with pytest.raises(SystemExit):
+        grade.main(["--help"])
+    help_text = capsys.readouterr().out
+    for name, project in grade.PROJECTS.items():
+        assert name in help_text and project.function in help_text
+    with pytest.raises(SystemExit):
+        grade.main(["mrp-values", "--help"])
+    help_text = capsys.readouterr().out
+    for words in ["mrp_values(P, R, gamma)", "row-stochastic", "absorbing",
+                  f"{mrp_values.TOLERANCE:g} * (1 + max |V*|)", "student MRP",
+                  "own code", "nobody"]:  # fmt: skip
+        assert words in help_text, words
+
+
+def test_a_file_alone_is_still_chapter_8s_assignment():
+    done = subprocess.run(
+        [sys.executable, "-m", "rlnotes.grade", str(SUBMISSIONS / "correct.py"),
+         "--rules-only", "--agent", "SarsaAgent"],
+        capture_output=True, text=True, check=False, timeout=60,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stdout
+    assert "chapter 8: SARSA and Q-learning" in done.stdout
+
+
+def test_only_plain_data_crosses_the_pipe(tmp_path):
+    path = tmp_path / "odd.py"
+    path.write_text(
+        "import numpy as np\n\n\ndef mrp_values(P, R, gamma):\n"
+        "    assert type(P) is np.ndarray and P.dtype == float\n"
+        "    return [np.float32(1.0), object()]\n"
+    )
+    report = functions.grade(grade.PROJECTS["mrp-values"], path, limits=LIMITS)
+    found = {c.name: c for c in report.criteria}
+    assert "returned object <object object" in found["student MRP"].notes[0]
+
+
+def test_the_hidden_cases_are_fixed_and_solvable():
+    first, again = mrp_values.cases(), mrp_values.cases()
+    for group, rows in first.items():
+        for (name, P, R, gamma, _), (_, P2, R2, _, _) in zip(
+            rows, again[group], strict=True
+        ):
+            assert np.array_equal(P, P2) and np.array_equal(R, R2), name
+            assert np.allclose(P.sum(axis=1), 1.0) and 0 <= gamma <= 1, name
+    assert sum(map(len, first.values())) == 15
