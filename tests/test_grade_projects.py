@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from rlnotes import grade
-from rlnotes.grading import functions, mrp_values
+from rlnotes.grading import functions, gambler, mrp_values
 from rlnotes.grading.sandbox import Limits
 
 SUBMISSIONS = Path(__file__).parent / "submissions"
@@ -67,6 +67,47 @@ EXPECTED = {
         "hangs.py": (False, {
             "runs": "student MRP, gamma=0.5: mrp_values(P, R, 0.5): no answer within "
             "3 s",
+        }),
+    },
+    "gambler": {
+        "numpy_sweeps.py": (True, {}),
+        "sutton_loops.py": (True, {}),
+        "ties_largest.py": (True, {}),
+        "bold_play.py": (False, {
+            "V": "p_h=0.55, goal=100: capital 14: expected V*(14) = 0.939758, got "
+            "0.188491",
+            "policy": "capital 2: stake 2 has Q* = 0.303531, the best 0.330579 "
+            "(stakes 1)",
+            "policy value": "playing the policy from capital 14 wins with "
+            "probability 0.188491",
+        }),
+        "ignores_p.py": (False, {
+            "V": "it is V* for p_h = 0.4: is p_h used?",
+        }),
+        "stake_zero.py": (False, {
+            "policy": "capital 1: stake 0 is not allowed, the stakes are 1..1 "
+            "(stake 0 never ends the episode)",
+            "policy value": "not evaluated",
+        }),
+        "missing_max_stake.py": (False, {
+            "V": "p_h=0.25, goal=100: capital 97: expected V*(97) = 0.762972",
+            "policy": "capital 2: stake 1 has Q* = 0.000228, the best 0.000291 "
+            "(stakes 2)",
+        }),
+        "few_sweeps.py": (False, {
+            "V": "p_h=0.55, goal=100: capital 14: expected V*(14) = 0.939758",
+            "policy value": "short by",
+        }),
+        "fixed_goal.py": (False, {
+            "returns": "gambler(0.4, goal=64): V has shape (101,), expected (65,)",
+        }),
+        "v_only.py": (False, {
+            "returns": "gambler(0.25) returned one value, expected a pair (V, "
+            "policy)",
+            "V": "not checked",
+        }),
+        "no_win.py": (False, {
+            "V": "V = 0: is the win (reward 1 on reaching the goal) counted?",
         }),
     },
 }  # fmt: skip
@@ -146,3 +187,17 @@ def test_the_hidden_cases_are_fixed_and_solvable():
             assert np.array_equal(P, P2) and np.array_equal(R, R2), name
             assert np.allclose(P.sum(axis=1), 1.0) and 0 <= gamma <= 1, name
     assert sum(map(len, first.values())) == 15
+
+
+def test_the_gamblers_ties_and_near_ties_are_measured():
+    """At p_h = 0.55 some stakes are worse than the best by less than 1e-6 only
+    (V* is close to 1): they count as optimal; every other gap is far larger."""
+    gaps = []
+    for p_h, goal in gambler.CASES:
+        mdp, _, Q = gambler.solution(p_h, goal or 100)
+        Q = np.where(mdp.allowed, Q, -np.inf)[1 : (goal or 100)]
+        gap = Q.max(axis=1, keepdims=True) - Q
+        gaps.append(gap[np.isfinite(gap) & (gap > 1e-12)])
+    gaps = np.concatenate(gaps)
+    assert gaps.min() < gambler.TOLERANCE_Q  # near ties exist (p_h = 0.55)
+    assert not ((gaps > gambler.TOLERANCE_Q) & (gaps < 10 * gambler.TOLERANCE_Q)).any()
