@@ -14,12 +14,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rlnotes import grade
+from rlnotes import grade, q_from_v
 from rlnotes.grading import functions, gambler, mrp_values
 from rlnotes.grading.sandbox import Limits
 
 SUBMISSIONS = Path(__file__).parent / "submissions"
-LIMITS = Limits(total=20, call=3)
+#: A hanging submission is stopped after 3 s; every other one gets its project's
+#: own limits, as a student does (a correct one must pass them on a loaded machine).
+HANG_LIMITS = Limits(total=20, call=3)
 
 # project -> file -> (passes?, {criterion: message fragment})
 EXPECTED = {
@@ -74,12 +76,12 @@ EXPECTED = {
         "sutton_loops.py": (True, {}),
         "ties_largest.py": (True, {}),
         "bold_play.py": (False, {
-            "V": "p_h=0.55, goal=100: capital 14: expected V*(14) = 0.939758, got "
-            "0.188491",
-            "policy": "capital 2: stake 2 has Q* = 0.303531, the best 0.330579 "
+            "V": "p_h=0.55, goal=40: capital 10: expected V*(10) = 0.865852, got "
+            "0.302500",
+            "policy": "capital 2: stake 2 has Q* = 0.303630, the best 0.330687 "
             "(stakes 1)",
-            "policy value": "playing the policy from capital 14 wins with "
-            "probability 0.188491",
+            "policy value": "playing the policy from capital 10 wins with "
+            "probability 0.302500",
         }),
         "ignores_p.py": (False, {
             "V": "it is V* for p_h = 0.4: is p_h used?",
@@ -95,7 +97,8 @@ EXPECTED = {
             "(stakes 2)",
         }),
         "few_sweeps.py": (False, {
-            "V": "p_h=0.55, goal=100: capital 14: expected V*(14) = 0.939758",
+            "V": "p_h=0.55, goal=40: capital 9: expected V*(9) = 0.835969",
+            "policy": "p_h=0.25, goal=100: 6 of 99 stakes not optimal",
             "policy value": "short by",
         }),
         "fixed_goal.py": (False, {
@@ -108,6 +111,9 @@ EXPECTED = {
         }),
         "no_win.py": (False, {
             "V": "V = 0: is the win (reward 1 on reaching the goal) counted?",
+        }),
+        "hangs.py": (False, {
+            "runs": "gambler(0.25): no answer within 3 s (the limit for one call)",
         }),
     },
 }  # fmt: skip
@@ -124,8 +130,9 @@ def test_every_submission_has_an_expectation(project):
 @pytest.mark.parametrize(("project", "name"), CASES)
 def test_submission_verdict_and_message(project, name):
     passes, messages = EXPECTED[project][name]
+    limits = HANG_LIMITS if name.startswith("hangs") else None
     report = functions.grade(
-        grade.PROJECTS[project], SUBMISSIONS / project / name, limits=LIMITS
+        grade.PROJECTS[project], SUBMISSIONS / project / name, limits=limits
     )
     text = report.text()
     assert report.passed is passes, text
@@ -173,7 +180,7 @@ def test_only_plain_data_crosses_the_pipe(tmp_path):
         "    assert type(P) is np.ndarray and P.dtype == float\n"
         "    return [np.float32(1.0), object()]\n"
     )
-    report = functions.grade(grade.PROJECTS["mrp-values"], path, limits=LIMITS)
+    report = functions.grade(grade.PROJECTS["mrp-values"], path)
     found = {c.name: c for c in report.criteria}
     assert "returned object <object object" in found["student MRP"].notes[0]
 
@@ -189,15 +196,63 @@ def test_the_hidden_cases_are_fixed_and_solvable():
     assert sum(map(len, first.values())) == 15
 
 
-def test_the_gamblers_ties_and_near_ties_are_measured():
-    """At p_h = 0.55 some stakes are worse than the best by less than 1e-6 only
-    (V* is close to 1): they count as optimal; every other gap is far larger."""
-    gaps = []
-    for p_h, goal in gambler.CASES:
-        mdp, _, Q = gambler.solution(p_h, goal or 100)
-        Q = np.where(mdp.allowed, Q, -np.inf)[1 : (goal or 100)]
-        gap = Q.max(axis=1, keepdims=True) - Q
-        gaps.append(gap[np.isfinite(gap) & (gap > 1e-12)])
-    gaps = np.concatenate(gaps)
-    assert gaps.min() < gambler.TOLERANCE_Q  # near ties exist (p_h = 0.55)
-    assert not ((gaps > gambler.TOLERANCE_Q) & (gaps < 10 * gambler.TOLERANCE_Q)).any()
+def _greedy(p_h, goal, V, last):
+    """Stakes greedy on ``V`` with ties within gambler.TIE, the first or the last."""
+    s, stakes = np.arange(1, goal)[:, None], np.arange(1, goal // 2 + 1)[None, :]
+    W = V.copy()
+    W[goal] = 1.0
+    win, lose = W[np.minimum(s + stakes, goal)], W[np.maximum(s - stakes, 0)]
+    allowed = stakes <= np.minimum(s, goal - s)
+    Q = np.where(allowed, p_h * win + (1 - p_h) * lose, -np.inf)
+    near = Q >= Q.max(axis=1, keepdims=True) - gambler.TIE * (1 - 1e-9)
+    pick = near.shape[1] - 1 - near[:, ::-1].argmax(axis=1) if last else near.argmax(1)
+    return np.concatenate([[0], pick + 1, [0]])
+
+
+@pytest.mark.parametrize(("p_h", "goal"), gambler.CASES)
+def test_a_v_within_tolerance_and_its_greedy_stakes_pass(p_h, goal):
+    """The policy tolerance, 2 TOLERANCE_V + TIE, is what a correct submission
+    needs: V* moved by up to TOLERANCE_V (random and one-sided), with ties within
+    TIE broken either way, passes V, policy and policy value."""
+    goal = goal or 100
+    _, star, _ = gambler.solution(p_h, goal)
+    rng = np.random.default_rng(7)
+    shifts = [rng.choice([-1.0, 1.0], size=goal + 1) for _ in range(20)]
+    shifts += [rng.uniform(-1, 1, size=goal + 1) for _ in range(20)]
+    shifts += [np.ones(goal + 1), -np.ones(goal + 1), (-1.0) ** np.arange(goal + 1)]
+    for shift in shifts:
+        V = star + gambler.TOLERANCE_V * (1 - 1e-9) * shift
+        assert gambler.check_v(p_h, goal, V) == ""
+        for last in (False, True):
+            policy = _greedy(p_h, goal, V, last)
+            assert gambler.check_policy(p_h, goal, policy) == ""
+            assert gambler.check_value(p_h, goal, policy) == ""
+
+
+def _worst_accepted(mdp, star, Q, goal):
+    """The least value of a policy made of stakes the policy criterion accepts."""
+    ok = Q >= Q.max(axis=1, keepdims=True) - gambler.TOLERANCE_Q
+    W = star.copy()
+    for _ in range(100_000):
+        new = np.where(ok, q_from_v(mdp, W), np.inf)[1:goal].min(axis=1)
+        change = np.abs(new - W[1:goal]).max()
+        W[1:goal] = new
+        if change < 1e-15:
+            return W
+    raise AssertionError("no convergence")
+
+
+@pytest.mark.parametrize(("p_h", "goal"), gambler.CASES)
+def test_accepted_stakes_are_ties_and_wrong_ones_are_far(p_h, goal):
+    """On the hidden cases the stakes within TOLERANCE_Q of the best are exact ties
+    (no policy of accepted stakes loses more than 1e-15, far below TOLERANCE_PI:
+    the policy and policy value criteria agree), and the smallest gap of a stake
+    that is not optimal is 1.97e-5 (at p_h = 0.55), 1.6 x TOLERANCE_Q."""
+    goal = goal or 100
+    mdp, star, Q = gambler.solution(p_h, goal)
+    gap = (Q.max(axis=1, keepdims=True) - Q)[1:goal]
+    gap = gap[np.isfinite(gap)]
+    assert not ((gap > 1e-12) & (gap <= gambler.TOLERANCE_Q)).any()
+    assert gap[gap > 1e-12].min() > 1.6 * gambler.TOLERANCE_Q
+    worst = _worst_accepted(mdp, star, Q, goal)
+    assert (star - worst).max() < 1e-15 < gambler.TOLERANCE_PI

@@ -88,7 +88,9 @@ class Project:
     contract: str = ""  # for --help and the chapter
     #: packages the file must not use (the project asks for the computation itself)
     forbidden: tuple[str, ...] = ("rlnotes",)
-    limits: Limits = Limits(total=30.0, call=10.0)
+    #: 20 s per call: 10x the slowest correct submission's slowest call on a
+    #: loaded machine (benchmarks/grade_projects.md)
+    limits: Limits = Limits(total=60.0, call=20.0)
 
 
 def vector(x, digits: int = 4, shown: int = 6) -> str:
@@ -144,6 +146,7 @@ def grade(
             else:
                 report.add("", "import", True, f"{name} imports ({box.privileges})")
                 _run(project, box, report)
+            report.slowest = box.slowest
         report.finish()
         return report
 

@@ -7,14 +7,31 @@ two sequences of ``goal + 1`` entries indexed by the capital, ``V[s]`` the
 probability of reaching the goal from ``s`` and ``policy[s]`` a stake. Entries 0
 and ``goal`` (the terminal states) are not checked.
 
-The hidden cases (:data:`CASES`) include p = 0.25, 0.4 and 0.55 with the default
-goal and other goals. The expected answer is the package's exact solution:
-:func:`rlnotes.dp.policy_iteration` of :func:`rlnotes.examples.gamblers_problem`
-(its last evaluation is a linear solve). Criteria: *returns* (a pair of the right
-shapes), *V* (every ``V[s]`` within :data:`TOLERANCE_V` of ``V*(s)``), *policy*
-(each stake allowed and optimal: its ``Q*(s, a)`` within :data:`TOLERANCE_Q` of
-the best; many stakes tie), *policy value* (the policy, evaluated exactly by the
-grader, within :data:`TOLERANCE_PI` of ``V*`` from every capital).
+The hidden cases (:data:`CASES`) are p = 0.25 and 0.4 with the default goal
+and p from 0.25 to 0.55 with other goals. The expected answer is the package's
+exact solution: :func:`rlnotes.dp.policy_iteration` of
+:func:`rlnotes.examples.gamblers_problem` (its last evaluation is a linear solve).
+Criteria: *returns* (a pair of the right shapes), *V* (every ``V[s]`` within
+:data:`TOLERANCE_V` of ``V*(s)``), *policy* (each stake allowed and optimal: its
+``Q*(s, a)`` within :data:`TOLERANCE_Q` of the best), *policy value* (the
+policy, evaluated exactly by the grader, within :data:`TOLERANCE_PI` of ``V*``
+from every capital).
+
+Why these tolerances. A ``V`` within ``TOLERANCE_V`` of ``V*`` gives
+``Q_V(s, a) = p_h V(s + a) + (1 - p_h) V(s - a)`` within ``TOLERANCE_V`` of
+``Q*(s, a)`` (the weights sum to 1), so a stake greedy on the submission's own
+``V``, up to ties within :data:`TIE` (Q rounded to 5 decimals, as many solutions
+do), has ``Q*`` within ``2 TOLERANCE_V + TIE`` of the best: that is
+:data:`TOLERANCE_Q`, and a correct submission cannot fail the *policy* criterion.
+On the hidden cases every stake so accepted is an exact tie (the worst policy
+made of accepted stakes loses less than 1e-15, far under ``TOLERANCE_PI``), and
+the smallest gap of a stake that is not optimal is 1.97e-5 (at p_h = 0.55), 1.6
+``TOLERANCE_Q``; tests/test_grade_projects.py checks all three.
+
+Time: value iteration at p_h > 1/2 needs many sweeps (about 2000 at goal 100,
+0.9-1.5 s of CPU in plain Python), so p_h = 0.55 is graded at goal 40 (0.15-0.35
+s alone, up to 1.5 s on a loaded machine): the per-call limit of 20 s leaves more
+than 10x headroom (benchmarks/grade_projects.md).
 """
 
 from __future__ import annotations
@@ -24,31 +41,52 @@ from functools import cache
 
 import numpy as np
 
-from .. import dp, examples
-from ..models import q_from_v
-from ..policies import deterministic_policy
+from .. import deterministic_policy, dp, examples, q_from_v
 from .functions import BadResult, Function, Outcome, Project, vector
 from .sandbox import SubmissionError
 
-__all__ = ["CASES", "CONTRACT", "PROJECT", "TOLERANCE_PI", "TOLERANCE_Q", "TOLERANCE_V"]
+__all__ = [
+    "CASES",
+    "CONTRACT",
+    "PROJECT",
+    "TIE",
+    "TOLERANCE_PI",
+    "TOLERANCE_Q",
+    "TOLERANCE_V",
+    "check_policy",
+    "check_v",
+    "check_value",
+    "solution",
+]
 
 #: (p_h, goal) of the hidden cases; goal None: called as gambler(p_h), goal 100.
-CASES = ((0.25, None), (0.4, None), (0.55, None), (0.4, 64), (0.25, 37), (0.55, 10),
+CASES = ((0.25, None), (0.4, None), (0.55, 40), (0.4, 64), (0.25, 37), (0.55, 10),
          (0.45, 21))  # fmt: skip
 #: max over capitals 1..goal-1 of |V(s) - V*(s)|.
 TOLERANCE_V = 1e-6
+#: Ties the submission may break either way: stakes whose Q (from its own V) is
+#: within TIE of its best (Q rounded to 5 decimals).
+TIE = 1e-5
 #: A stake is optimal if Q*(s, stake) >= max_a Q*(s, a) - TOLERANCE_Q.
-TOLERANCE_Q = 1e-6
+TOLERANCE_Q = 2 * TOLERANCE_V + TIE
 #: The policy's own value must be >= V*(s) - TOLERANCE_PI from every capital.
-TOLERANCE_PI = 1e-5
+TOLERANCE_PI = 1e-6
 
 
 @cache
 def solution(p_h: float, goal: int):
-    """``(mdp, V*, Q*)`` of the package's exact solution."""
+    """``(mdp, V*, Q*)`` of the package's exact solution; ``Q*`` is ``-inf`` on
+    the stakes a capital does not allow.
+
+    Examples
+    --------
+    >>> mdp, V, Q = solution(0.4, 100)
+    >>> print(f"{V[50]:.4f}", Q[50].argmax() + 1)
+    0.4000 50
+    """
     mdp = examples.gamblers_problem(p_h, goal)
     V = dp.policy_iteration(mdp).V
-    return mdp, V, q_from_v(mdp, V)
+    return mdp, V, np.where(mdp.allowed, q_from_v(mdp, V), -np.inf)
 
 
 def _name(p_h, goal) -> str:
@@ -81,7 +119,15 @@ def _returned(f: Function, p_h, goal):
     return name, goal, V, policy
 
 
-def _check_v(p_h, goal, V) -> str:
+def check_v(p_h, goal, V) -> str:
+    """``""`` if ``V`` (an array of ``goal + 1``) passes the *V* criterion, else why.
+
+    Examples
+    --------
+    >>> V = solution(0.4, 100)[1]
+    >>> check_v(0.4, 100, V), check_v(0.4, 100, 0 * V).split(": ")[-2:]
+    ('', ['V = 0', 'is the win (reward 1 on reaching the goal) counted?'])
+    """
     _, star, _ = solution(p_h, goal)
     inner = slice(1, goal)
     error = np.abs(V[inner] - star[inner])
@@ -105,8 +151,7 @@ def _check_v(p_h, goal, V) -> str:
 
 def _stakes(mdp, Q, s) -> np.ndarray:
     """The optimal stakes in capital ``s`` (Q* within the tolerance of the best)."""
-    row = Q[s]
-    best = np.flatnonzero(mdp.allowed[s] & (row >= row.max() - TOLERANCE_Q))
+    best = np.flatnonzero(Q[s] >= Q[s].max() - TOLERANCE_Q)
     return np.array(mdp.actions)[best]
 
 
@@ -126,7 +171,8 @@ def _illegal(goal, policy) -> str:
     return ""
 
 
-def _check_policy(p_h, goal, policy) -> str:
+def check_policy(p_h, goal, policy) -> str:
+    """``""`` if every stake of ``policy`` is allowed and optimal, else why."""
     mdp, star, Q = solution(p_h, goal)
     illegal = _illegal(goal, policy)
     if illegal:
@@ -146,7 +192,8 @@ def _check_policy(p_h, goal, policy) -> str:
             + "; ".join(bad[:2]))  # fmt: skip
 
 
-def _check_value(p_h, goal, policy) -> str:
+def check_value(p_h, goal, policy) -> str:
+    """``""`` if ``policy``, evaluated exactly, wins within TOLERANCE_PI of V*."""
     mdp, star, _ = solution(p_h, goal)
     illegal = _illegal(goal, policy)
     if illegal:
@@ -188,11 +235,11 @@ def criteria(f: Function) -> Iterator[Outcome]:
     p = {r[0]: p_h for r, (p_h, _) in zip(results, CASES, strict=True)}
     rows_v = [(p[name], goal, V) for name, goal, V, _ in good]
     rows_pi = [(p[name], goal, pi) for name, goal, _, pi in good]
-    yield _outcome("V", rows_v, _check_v, f"V within {TOLERANCE_V:g} of V*")
+    yield _outcome("V", rows_v, check_v, f"V within {TOLERANCE_V:g} of V*")
     optimal = f"every stake optimal (Q* within {TOLERANCE_Q:g} of the best)"
-    yield _outcome("policy", rows_pi, _check_policy, optimal)
+    yield _outcome("policy", rows_pi, check_policy, optimal)
     value = f"the policy's value within {TOLERANCE_PI:g} of V*"
-    yield _outcome("policy value", rows_pi, _check_value, value)
+    yield _outcome("policy value", rows_pi, check_value, value)
 
 
 _PS = ", ".join(f"{p:g}" for p in sorted({p for p, _ in CASES}))
@@ -208,7 +255,9 @@ the contract (chapter 5, project gambler: Sutton & Barto Exercise 4.9):
     estimate of V*(s), policy[s] your stake (an integer; 0 is not a stake).
     Entries 0 and goal are not checked (V(goal) = 0 or 1: either convention).
   - Sweep until the largest change is tiny (< 1e-9; at p_h = 0.55 the values
-    settle slowly). Many stakes tie: any optimal one is right.
+    settle slowly). Many stakes tie: any optimal one is right, and so is any
+    stake whose Q (from your V) is within {TIE:g} of your best (Q rounded to 5
+    decimals before the argmax is fine).
   - The grader calls gambler(p_h) for goal 100 and gambler(p_h, goal=g).
 
 criteria (the expected answer: rlnotes.dp.policy_iteration of
@@ -218,6 +267,8 @@ rlnotes.examples.gamblers_problem(p_h, goal), exact; capitals 1..goal-1):
   V             |V(s) - V*(s)| <= {TOLERANCE_V:g}
   policy        every stake allowed, and optimal:
                 Q*(s, stake) >= max_a Q*(s, a) - {TOLERANCE_Q:g}
+                (2 x the V tolerance + {TIE:g}: a V that passes, and any stake
+                greedy on it up to ties of {TIE:g}, pass)
   policy value  your policy, evaluated exactly by the grader, wins from every
                 capital with probability >= V*(s) - {TOLERANCE_PI:g}
   own code      the file does not use rlnotes

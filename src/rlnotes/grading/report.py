@@ -36,6 +36,8 @@ class Report:
     header: list[str] = field(default_factory=list)
     criteria: list[Criterion] = field(default_factory=list)
     stream: TextIO | None = None
+    #: (seconds, what) of the submission's slowest answer, wall clock
+    slowest: tuple[float, str] = (0.0, "")
 
     @property
     def passed(self) -> bool:

@@ -133,6 +133,8 @@ class Sandbox:
         self.process = None
         self.stopped: str | None = None
         self.calls = 0
+        #: (seconds, what) of the slowest answer so far (wall clock)
+        self.slowest: tuple[float, str] = (0.0, "")
         self._buffer = b""
         self.privileges = privileges()[1]
 
@@ -247,6 +249,7 @@ class Sandbox:
         return self._read(what)
 
     def _read(self, what: str):
+        start = time.monotonic()
         while b"\n" not in self._buffer:
             now = time.monotonic()
             left = min(self.limits.call, self._deadline - now)
@@ -271,6 +274,7 @@ class Sandbox:
                     f"{what}: an answer longer than 1 MB; the process was stopped"
                 )
         line, self._buffer = self._buffer.split(b"\n", 1)
+        self.slowest = max(self.slowest, (time.monotonic() - start, what))
         try:
             message = json.loads(line)
             if not isinstance(message, dict) or len(message) != 1:
