@@ -78,22 +78,29 @@ the sandbox:
   you, with your rights. Exit code 0 if every criterion passes, else 1.
 """
 
+
+def _chapter(project: functions.Project) -> int:
+    """The chapter of a project, from its title ``chapter N: ...``."""
+    return int(project.title.split(":")[0].removeprefix("chapter "))
+
+
 SANDBOX = f"""\
 the sandbox:
   Your file runs in a child process, in an empty temporary directory with a
   clean environment, with limits on CPU time, memory ({Limits.memory} MB), output
   ({Limits.output} kB) and wall-clock time (--time-limit, --call-limit). The grader
   keeps the hidden cases and the expected answers; only numbers, lists and arrays
-  pass between it and your function. What the file prints is not shown. As root
+  pass between it and your code. What the file prints is not shown. As root
   (CI) the child runs as user nobody. Exit code 0 if every criterion passes.
 """
 
 PROJECT_LIST = (
-    "other chapters' projects: python -m rlnotes.grade PROJECT FILE\n"
+    "the projects, by chapter: python -m rlnotes.grade PROJECT FILE\n"
     + "".join(
-        f"  {name:<14}{p.title} ({p.function}({', '.join(p.params)}))\n"
-        for name, p in PROJECTS.items()
+        f"  {name:<14}{p.title}\n{'':16}{functions.signature(p)}\n"
+        for name, p in sorted(PROJECTS.items(), key=lambda kv: _chapter(kv[1]))
     )
+    + "  (FILE alone)  chapter 8: SARSA and Q-learning, the assignment\n"
     + "  python -m rlnotes.grade PROJECT --help prints a project's contract."
 )
 

@@ -9,6 +9,8 @@ Replies: ``{"ok": value}``, or ``{"error": message}`` when the submission raised
 Function projects (``function``, ``call``): arguments and results are plain data
 only, numbers, lists and arrays, an array sent as ``{"array": nested list}``;
 anything else the submission returns is described (``{"bad": ...}``), never sent.
+Class projects (``class_api``, ``make``, ``invoke``) keep the instances here and
+exchange the same plain data with their methods and attributes.
 """
 
 import importlib.util
@@ -126,9 +128,29 @@ def check_api(cls, injected=()) -> list:
     return problems
 
 
+def _signature(function):
+    try:
+        return inspect.signature(function)
+    except (TypeError, ValueError):
+        return None  # a builtin or C function: trust it
+
+
+def _binds(signature, params, keywords) -> bool:
+    try:
+        signature.bind(*params, **{k: None for k in keywords})
+    except TypeError:
+        return False
+    return True
+
+
 def call_text(context) -> str:
     """``[agent 3] learn((0, 1), 2, 0, (0, 2), False)`` for ``("learn", call, 3)``."""
     name, value, key = context
+    if name == "invoke":
+        method, args = value
+        if args is None:
+            return f"[object {key}] reading .{method}"
+        return f"[object {key}] {method}({', '.join(map(repr, args))})"
     if name == "learn":
         s0, a, r, s1, t = value
         text = f"learn({tuple(s0)}, {a}, {r:g}, {tuple(s1)}, {t})"
@@ -176,6 +198,50 @@ class Server:
                 "problems": [f"{name}{signature} cannot be called as {name}({call})"]
             }
         return {"problems": []}
+
+    def class_api(self, name, params, keywords, methods):
+        """Problems of the file's class ``name`` as ``name(*params, **keywords)``
+        with the plain ``methods`` (``{method: its parameters after self}``)."""
+        cls = getattr(self.module, name, None)
+        if not inspect.isclass(cls):
+            return {"missing": True, "classes": self.classes()}
+        problems = []
+        call = ", ".join([*params, *(f"{k}=..." for k in keywords)])
+        signature = _signature(cls)
+        if signature is not None and not _binds(signature, params, keywords):
+            problems.append(f"{name}{signature} cannot be called as {name}({call})")
+        for method, args in methods.items():
+            function = inspect.getattr_static(cls, method, None)
+            wanted = f"{method}(self{''.join(', ' + a for a in args)})"
+            if function is None or not callable(getattr(cls, method, None)):
+                problems.append(f"{wanted} is not defined")
+            elif isinstance(function, staticmethod | classmethod):
+                problems.append(f"{method} must be a plain method (with self)")
+            else:
+                found = _signature(function)
+                if found is not None and not _binds(found, ["self", *args], ()):
+                    problems.append(f"{method}{found} cannot be called as {wanted}")
+        return {"problems": problems}
+
+    def make(self, name, args, kwargs):
+        """A new instance of the file's class ``name``; its key."""
+        args = [decode(a) for a in args]
+        kwargs = {k: decode(v) for k, v in kwargs.items()}
+        key = len(self.agents)
+        self.agents[key] = getattr(self.module, name)(*args, **kwargs)
+        return key
+
+    def invoke(self, calls):
+        """``[key, method, args]`` in turn, ``args`` None: read the attribute; the
+        results as plain data."""
+        out = []
+        for key, name, args in calls:
+            self.context = ("invoke", (name, args), key)
+            value = getattr(self.agents[key], name)
+            if args is not None:
+                value = value(*[decode(a) for a in args])
+            out.append(None if value is None else encode(value))
+        return out
 
     def modules(self, names):
         """Which of the packages ``names`` the submission has imported."""

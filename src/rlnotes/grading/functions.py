@@ -1,12 +1,15 @@
-"""Graded projects whose submission is one function: the runner they share.
+"""Graded projects whose submission is one function or one class: their runner.
 
 A :class:`Project` names the function the student writes, the parameters the
 grader calls it with and its criteria: ``criteria(f)`` yields one
 :class:`Outcome` per criterion, where ``f(*args, what=...)`` calls the
-submission's function in the :class:`~rlnotes.grading.sandbox.Sandbox`. Only
-numbers, lists and numpy arrays cross the pipe, both ways; the hidden cases and
-the expected answers stay in the grader. :func:`grade` prints each criterion as
-it completes (:class:`~rlnotes.grading.report.Report`).
+submission's function in the :class:`~rlnotes.grading.sandbox.Sandbox`. A
+project with ``methods`` asks for a class instead, and ``criteria`` gets
+:class:`Objects`: instances made and kept in the sandbox, their methods called
+in batches. Only numbers, lists and numpy arrays cross the pipe, both ways; the
+hidden cases, the environments and the expected answers stay in the grader.
+:func:`grade` prints each criterion as it completes
+(:class:`~rlnotes.grading.report.Report`).
 """
 
 from __future__ import annotations
@@ -23,7 +26,16 @@ from .report import Report
 from .sandbox import Limits, Sandbox, SandboxError, Stopped, SubmissionError
 from .source import file_problem, submission
 
-__all__ = ["BadResult", "Function", "Outcome", "Project", "grade", "vector"]
+__all__ = [
+    "BadResult",
+    "Function",
+    "LocalObjects",
+    "Objects",
+    "Outcome",
+    "Project",
+    "grade",
+    "vector",
+]
 
 
 class BadResult(Exception):
@@ -46,6 +58,13 @@ def _encode(value):
     if isinstance(value, np.generic):
         return value.item()
     return value
+
+
+def _plain(value):
+    """``value`` as it would cross the pipe: copies, arrays as ``{"array": list}``."""
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return _encode(value)
 
 
 def _decode(value, what: str):
@@ -74,6 +93,62 @@ class Function:
         return _decode(self.box.call("call", self.name, args, kwargs, what=what), what)
 
 
+class Objects:
+    """Instances of the submission's class ``name``, kept in the sandbox.
+
+    ``new(*args, what=..., **kwargs)`` makes one and returns its key;
+    ``invoke([(key, method, args), ...], what=...)`` calls the methods in turn
+    (``args`` None reads the attribute ``method``) and returns their results.
+    """
+
+    def __init__(self, box: Sandbox, name: str):
+        self.box, self.name = box, name
+
+    def new(self, *args, what: str, **kwargs) -> int:
+        args = [_encode(a) for a in args]
+        kwargs = {k: _encode(v) for k, v in kwargs.items()}
+        return self.box.call("make", self.name, args, kwargs, what=what)
+
+    def invoke(self, calls, *, what: str) -> list:
+        calls = [
+            [key, method, None if args is None else [_encode(a) for a in args]]
+            for key, method, args in calls
+        ]
+        return _decode(self.box.call("invoke", calls, what=what), what)
+
+
+class LocalObjects:
+    """:class:`Objects` of a class in this process (calibration, tests): the same
+    answers, without a sandbox; results pass through the same plain-data form.
+
+    Examples
+    --------
+    >>> class Counter:
+    ...     def __init__(self, start):
+    ...         self.n = start
+    ...     def add(self, k):
+    ...         self.n += k
+    >>> pool = LocalObjects(Counter)
+    >>> key = pool.new(2, what="Counter(2)")
+    >>> pool.invoke([(key, "add", [3]), (key, "n", None)], what="add")
+    [None, 5]
+    """
+
+    def __init__(self, cls):
+        self.cls, self.objects = cls, []
+
+    def new(self, *args, what: str, **kwargs) -> int:
+        self.objects.append(self.cls(*args, **kwargs))
+        return len(self.objects) - 1
+
+    def invoke(self, calls, *, what: str) -> list:
+        out = []
+        for key, method, args in calls:
+            value = getattr(self.objects[key], method)
+            out.append(_plain(value if args is None else value(*args)))
+        return _decode(out, what)
+
+
 @dataclass(frozen=True)
 class Project:
     """A graded project: ``function(*params, **keywords)`` and its criteria."""
@@ -85,6 +160,10 @@ class Project:
     keywords: tuple[str, ...]
     criteria: Callable[[Function], Iterator[Outcome]]
     header: tuple[str, ...] = ()
+    #: a class project: {method: its parameters after self}; ``function`` is then
+    #: the class, ``params``/``keywords`` its constructor's, and ``criteria`` gets
+    #: :class:`Objects`
+    methods: dict[str, tuple[str, ...]] | None = None
     contract: str = ""  # for --help and the chapter
     #: packages the file must not use (the project asks for the computation itself)
     forbidden: tuple[str, ...] = ("rlnotes",)
@@ -151,27 +230,40 @@ def grade(
         return report
 
 
+def signature(project: Project) -> str:
+    """``f(a, b=...)``, or for a class ``C(a, b=...) with m(x), n()``."""
+    args = ", ".join([*project.params, *(f"{k}=..." for k in project.keywords)])
+    text = f"{project.function}({args})"
+    if project.methods is None:
+        return text
+    methods = ", ".join(f"{m}({', '.join(a)})" for m, a in project.methods.items())
+    return f"{text} with {methods}"
+
+
 def _run(project: Project, box: Sandbox, report: Report) -> None:
-    signature = ", ".join([*project.params, *(f"{k}=..." for k in project.keywords)])
-    call = f"{project.function}({signature})"
+    kind = "function" if project.methods is None else "class"
     try:
+        extra = [] if project.methods is None else [project.methods]
         api = box.call(
-            "function",
+            "function" if project.methods is None else "class_api",
             project.function,
             list(project.params),
             list(project.keywords),
+            *extra,
             what=f"inspecting {project.function}",
         )
         if api.get("missing"):
-            found = ", ".join(api["functions"]) or "none"
-            report.add("", "API", False, f"function {project.function} not found "
-                       f"(functions in the file: {found})")  # fmt: skip
+            plural = "classes" if project.methods else "functions"
+            found = ", ".join(api[plural]) or "none"
+            report.add("", "API", False, f"{kind} {project.function} not found "
+                       f"({plural} in the file: {found})")  # fmt: skip
             return
         if api["problems"]:
             report.add("", "API", False, "; ".join(api["problems"]))
             return
-        report.add("", "API", True, f"{call} is defined")
-        for outcome in project.criteria(Function(box, project.function)):
+        report.add("", "API", True, f"{signature(project)} is defined")
+        made = Function if project.methods is None else Objects
+        for outcome in project.criteria(made(box, project.function)):
             report.add("", outcome.name, outcome.passed, outcome.detail, outcome.notes)
         if project.forbidden:
             used = box.call("modules", list(project.forbidden), what="listing imports")
