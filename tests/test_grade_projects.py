@@ -7,6 +7,7 @@ of each criterion that must fail.
 
 from __future__ import annotations
 
+import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -15,7 +16,7 @@ import numpy as np
 import pytest
 
 from rlnotes import grade, q_from_v
-from rlnotes.grading import functions, gambler, mrp_values
+from rlnotes.grading import bandit, functions, gambler, mrp_values
 from rlnotes.grading.sandbox import Limits
 
 SUBMISSIONS = Path(__file__).parent / "submissions"
@@ -114,6 +115,44 @@ EXPECTED = {
         }),
         "hangs.py": (False, {
             "runs": "gambler(0.25): no answer within 3 s (the limit for one call)",
+        }),
+    },
+    "bandit": {
+        "numpy_agent.py": (True, {}),
+        "pure_python.py": (True, {}),
+        "explore_others.py": (False, {
+            "exploration": "epsilon 1: the arms were drawn [233, 258, 232, 277, 0] "
+            "times in 1000 pulls",
+        }),
+        "greedy_only.py": (False, {
+            "exploration": "epsilon 0.1: 0.0% of 2000 pulls were not the greedy arm",
+        }),
+        "inverted.py": (False, {
+            "greedy": "act() returned arm 2 11 times of 50, expected always 4",
+            "exploration": "72.1% of 2000 pulls were not the greedy arm",
+            "tracking": "alpha 0.1 chose the new best arm in 19.5% of the last 250",
+        }),
+        "ignores_alpha.py": (False, {
+            "rule alpha=0.1": "it is the sample average: is alpha used?",
+            "tracking": "in 7.6% of the last 250 steps",
+        }),
+        "always_constant.py": (False, {
+            "rule 1/N(a)": "it is a constant step 0.1: alpha=None means "
+            "step 1/N(a)",
+        }),
+        "counts_from_one.py": (False, {
+            "rule 1/N(a)": "reward 1 of arm 3 moved Q[3] by (r - Q) / 2, "
+            "not / 1: does N(a) start at 1?",
+        }),
+        "all_arms.py": (False, {
+            "rule alpha=0.5": "learn(3, 2.282) changed other arms: only Q[3] may move",
+        }),
+        "no_q.py": (False, {
+            "rule 1/N(a)": "AttributeError: 'EpsilonGreedy' object has no "
+            "attribute 'Q': the grader reads the estimates from the attribute Q",
+        }),
+        "hangs.py": (False, {
+            "runs": "step 1: learn, then act: no answer within 3 s",
         }),
     },
 }  # fmt: skip
@@ -256,3 +295,39 @@ def test_accepted_stakes_are_ties_and_wrong_ones_are_far(p_h, goal):
     assert gap[gap > 1e-12].min() > 1.6 * gambler.TOLERANCE_Q
     worst = _worst_accepted(mdp, star, Q, goal)
     assert (star - worst).max() < 1e-15 < gambler.TOLERANCE_PI
+
+
+def test_the_bandit_grader_measures_locally_what_it_measures_in_the_sandbox():
+    """benchmarks/grade_bandit.py calibrates with LocalObjects: the same agents,
+    seeded alike, give the shares the sandboxed grader reports."""
+    path = SUBMISSIONS / "bandit" / "pure_python.py"
+    report = functions.grade(grade.PROJECTS["bandit"], path)
+    found = {c.name: c.detail for c in report.criteria}
+    spec = importlib.util.spec_from_file_location("pure_python", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    share = bandit.track(functions.LocalObjects(module.EpsilonGreedy))
+    assert f"in {share['constant']:.1%} of the last" in found["tracking"]
+    assert f"sample averages in {share['sample']:.1%}" in found["tracking"]
+    assert share["constant"] >= bandit.TRACKING > share["sample"]
+
+
+def test_a_class_project_reports_a_missing_class_and_bad_methods(tmp_path):
+    path = tmp_path / "odd.py"
+    path.write_text(
+        "class Greedy:\n    pass\n\n\nclass EpsilonGreedy:\n"
+        "    def __init__(self, k):\n        pass\n\n"
+        "    @staticmethod\n    def act():\n        return 0\n"
+    )
+    report = functions.grade(grade.PROJECTS["bandit"], path)
+    api = {c.name: c for c in report.criteria}["API"]
+    assert not api.passed
+    for words in ["EpsilonGreedy(k) cannot be called as EpsilonGreedy(k, epsilon, "
+                  "alpha=..., seed=...)", "act must be a plain method",
+                  "learn(self, a, r) is not defined"]:  # fmt: skip
+        assert words in api.detail, api.detail
+    path.write_text("class Greedy:\n    pass\n")
+    report = functions.grade(grade.PROJECTS["bandit"], path)
+    assert "class EpsilonGreedy not found (classes in the file: Greedy)" in (
+        report.criteria[-1].detail
+    )
