@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from rlnotes import grade, q_from_v
-from rlnotes.grading import bandit, functions, gambler, mrp_values
+from rlnotes.grading import bandit, functions, gambler, mc_visits, mrp_values
 from rlnotes.grading.sandbox import Limits
 
 SUBMISSIONS = Path(__file__).parent / "submissions"
@@ -115,6 +115,44 @@ EXPECTED = {
         }),
         "hangs.py": (False, {
             "runs": "gambler(0.25): no answer within 3 s (the limit for one call)",
+        }),
+    },
+    "mc-visits": {
+        "backward.py": (True, {}),
+        "numpy_returns.py": (True, {}),
+        "swapped.py": (False, {
+            "first-visit": "Exercise 5.5: one state, 10 steps of reward 1: expected "
+            "V = [10.0000, 0.0000], got [5.5000, 0.0000]: it is the every-visit "
+            "estimate: is first_visit used?",
+            "unbiased": "first-visit mean 5.63 (-17.7 SE from V)",
+        }),
+        "last_visit.py": (False, {
+            "first-visit": "got [1.0000, 0.0000]: it averages the return after the "
+            "last visit of each episode",
+            "unbiased": "first-visit mean 1.00 (-inf SE from V)",
+        }),
+        "ignores_gamma.py": (False, {
+            "first-visit": "chain 1 (3 states, 5 episodes, gamma=0.9): expected V = "
+            "[-0.6579",
+            "every-visit": "it is the estimate with gamma = 1: is gamma used?",
+        }),
+        "forward_return.py": (False, {
+            "every-visit": "got [10.0000, 0.0000]: it is the first-visit estimate",
+            "unbiased": "every-visit 10.25 (+9.6 SE from (V + 1) / 2 = 5.5)",
+        }),
+        "episode_means.py": (False, {
+            "every-visit": "chain 1 (3 states, 5 episodes, gamma=0.9): expected V = "
+            "[-0.6425, -0.3817, -1.0010, 0.0000], got [-0.5425",
+        }),
+        "terminal_value.py": (False, {
+            "first-visit": "got [10.0000, 10.0000]: the states with no return (1: "
+            "never left, or terminal) must have value 0",
+        }),
+        "hangs.py": (False, {
+            "runs": "mc_values(episodes, 2, 1, first_visit=True): no answer within 3 s",
+        }),
+        "uses_package.py": (False, {
+            "own code": "the file uses rlnotes",
         }),
     },
     "bandit": {
@@ -331,3 +369,24 @@ def test_a_class_project_reports_a_missing_class_and_bad_methods(tmp_path):
     assert "class EpsilonGreedy not found (classes in the file: Greedy)" in (
         report.criteria[-1].detail
     )
+
+
+def test_first_visit_is_unbiased_on_the_graders_own_episodes():
+    """The verdict of *unbiased* is not random (fixed episodes): the reference
+    answers pass it with a wide margin, and the two estimates swapped fail."""
+
+    def reference(episodes, n, gamma, first_visit, what):
+        return mc_visits.expected(episodes, n, gamma, first_visit)
+
+    def swapped(episodes, n, gamma, first_visit, what):
+        return mc_visits.expected(episodes, n, gamma, not first_visit)
+
+    V = 1 / (1 - mc_visits.STAY)
+    m1, se1, m2, se2 = mc_visits.biased_means(reference)
+    assert abs(m1 - V) < 1.5 * se1 and abs(m2 - (V + 1) / 2) < 1.5 * se2
+    m1, se1, m2, se2 = mc_visits.biased_means(swapped)
+    assert abs(m1 - V) > 10 * se1 and abs(m2 - (V + 1) / 2) > 5 * se2
+    # every-visit's estimate from an episode of k steps is (k + 1) / 2
+    for k in (1, 2, 7):
+        episode = [[0, 1.0, 0]] * (k - 1) + [[0, 1.0, 1]]
+        assert mc_visits.expected([episode], 2, 1.0, False)[0] == (k + 1) / 2

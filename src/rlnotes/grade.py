@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .grading import bandit, functions, gambler, mrp_values
+from .grading import bandit, functions, gambler, mc_visits, mrp_values
 from .grading.assignment import AGENTS, NEED, SEEDS, grade
 from .grading.behaviour import SAFE_EDGE
 from .grading.report import Criterion, Report
@@ -25,7 +25,10 @@ from .grading.sandbox import Limits
 __all__ = ["PROJECTS", "Criterion", "Report", "grade", "main"]
 
 #: The graded projects besides chapter 8's: ``python -m rlnotes.grade NAME file.py``.
-PROJECTS = {p.name: p for p in [mrp_values.PROJECT, gambler.PROJECT, bandit.PROJECT]}
+PROJECTS = {
+    p.name: p
+    for p in [mrp_values.PROJECT, gambler.PROJECT, mc_visits.PROJECT, bandit.PROJECT]
+}
 
 CONTRACT = f"""\
 the contract:

@@ -33,6 +33,7 @@ __all__ = [
     "Objects",
     "Outcome",
     "Project",
+    "answer_vector",
     "grade",
     "vector",
 ]
@@ -178,6 +179,25 @@ def vector(x, digits: int = 4, shown: int = 6) -> str:
     items = [f"{v:.{digits}f}" for v in x[:shown]]
     more = f", ... ({len(x)} entries)" if len(x) > shown else ""
     return "[" + ", ".join(items) + more + "]"
+
+
+def answer_vector(f: Function, *args, n: int, what: str):
+    """``f(*args)`` as a float array of ``n`` finite numbers, or the message why
+    not: ``(array, "")`` or ``(None, message)``."""
+    try:
+        got = f(*args, what=what)
+    except (SubmissionError, BadResult) as err:
+        return None, str(err)
+    try:
+        got = np.asarray(got, dtype=float)
+    except (TypeError, ValueError):
+        return None, f"{what} returned {got!r:.80}, not a vector of numbers"
+    if got.shape != (n,):
+        return None, (f"{what} returned shape {got.shape}, expected ({n},): one "
+                      "value per state")  # fmt: skip
+    if not np.isfinite(got).all():
+        return None, f"{what} returned {vector(got)}: not finite"
+    return got, ""
 
 
 def grade(

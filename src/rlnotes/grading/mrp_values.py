@@ -25,8 +25,7 @@ import numpy as np
 
 from .. import examples
 from ..models import MRP
-from .functions import BadResult, Function, Outcome, Project, vector
-from .sandbox import SubmissionError
+from .functions import Function, Outcome, Project, answer_vector, vector
 
 __all__ = ["CONTRACT", "PROJECT", "TOLERANCE", "cases"]
 
@@ -122,19 +121,9 @@ def _check(f: Function, name, P, R, gamma, states) -> str:
     expected = MRP(P, R, gamma).values()
     scale = TOLERANCE * (1 + np.abs(expected).max())
     what = f"{name}: mrp_values(P, R, {gamma:g})"
-    try:
-        got = f(P, R, gamma, what=what)
-    except (SubmissionError, BadResult) as err:
-        return str(err)
-    try:
-        got = np.asarray(got, dtype=float)
-    except (TypeError, ValueError):
-        return f"{what} returned {got!r:.80}, not a vector of numbers"
-    if got.shape != expected.shape:
-        return (f"{what} returned shape {got.shape}, expected ({len(R)},): one value "
-                "per state")  # fmt: skip
-    if not np.isfinite(got).all():
-        return f"{what} returned {vector(got)}: not finite"
+    got, why = answer_vector(f, P, R, gamma, n=len(R), what=what)
+    if got is None:
+        return why
 
     def close(x, y):
         return bool(np.abs(np.asarray(x) - y).max() <= scale)

@@ -1,0 +1,16 @@
+"""Wrong: checks later steps (states[t + 1:]), so it keeps the last visit."""
+
+
+def mc_values(episodes, n_states, gamma, first_visit):
+    total = [0.0] * n_states
+    count = [0] * n_states
+    for episode in episodes:
+        states = [s for s, _, _ in episode]
+        G = 0.0
+        for t in range(len(episode) - 1, -1, -1):
+            s, r, _ = episode[t]
+            G = r + gamma * G
+            if not first_visit or s not in states[t + 1 :]:
+                total[s] += G
+                count[s] += 1
+    return [total[s] / count[s] if count[s] else 0.0 for s in range(n_states)]
