@@ -41,7 +41,9 @@ from functools import cache
 
 import numpy as np
 
-from .. import deterministic_policy, dp, examples, q_from_v
+from .. import dp, examples
+from ..models import q_from_v
+from ..policies import deterministic_policy
 from .functions import BadResult, Function, Outcome, Project, vector
 from .sandbox import SubmissionError
 
