@@ -1,0 +1,392 @@
+"""The other chapters' graded projects (``python -m rlnotes.grade PROJECT file.py``).
+
+Every file of tests/submissions/<project>/ is graded by the real grader in its
+sandbox, with its expected verdict and, for a failure, a fragment of the message
+of each criterion that must fail.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rlnotes import grade, q_from_v
+from rlnotes.grading import bandit, functions, gambler, mc_visits, mrp_values
+from rlnotes.grading.sandbox import Limits
+
+SUBMISSIONS = Path(__file__).parent / "submissions"
+#: A hanging submission is stopped after 3 s; every other one gets its project's
+#: own limits, as a student does (a correct one must pass them on a loaded machine).
+HANG_LIMITS = Limits(total=20, call=3)
+
+# project -> file -> (passes?, {criterion: message fragment})
+EXPECTED = {
+    "mrp-values": {
+        "solve.py": (True, {}),
+        "iterate.py": (True, {}),
+        "in_place.py": (True, {}),
+        "ignores_gamma.py": (False, {
+            "student MRP": "it matches gamma = 0.9: is gamma used?",
+            "gamma < 1": "random case 2 (2 states, gamma=0): expected V = ",
+            "gamma = 1": "it matches gamma = 0.9",
+        }),
+        "forgets_r.py": (False, {
+            "student MRP": "V = 0: is R used?",
+            "gamma < 1": "V = 0: is R used?",
+        }),
+        "transposed.py": (False, {
+            "student MRP": "P is transposed",
+            "gamma < 1": "P is transposed",
+            "gamma = 1": "got [",
+        }),
+        "too_few_sweeps.py": (False, {
+            "student MRP": "it equals V_20, 20 sweeps from V = 0: stopped too early",
+            "gamma < 1": "random case 6 (10 states, gamma=0.99): expected V = [44.75",
+            "gamma = 1": "stopped too early",
+        }),
+        "singular.py": (False, {
+            "student MRP": "student MRP, gamma=1: mrp_values(P, R, 1): LinAlgError: "
+            "Singular matrix (line 7",
+            "gamma = 1": "LinAlgError",
+        }),
+        "student_only.py": (False, {
+            "student MRP": "student MRP, gamma=0.5: expected V = [-2.9082",
+            "gamma < 1": "got [0.0000",
+        }),
+        "uses_package.py": (False, {
+            "own code": "the file uses rlnotes",
+        }),
+        "returns_string.py": (False, {
+            "student MRP": "returned str 'V = R + gamma P V', not numbers or arrays",
+        }),
+        "wrong_name.py": (False, {
+            "API": "function mrp_values not found (functions in the file: mrp_value)",
+        }),
+        "hangs.py": (False, {
+            "runs": "student MRP, gamma=0.5: mrp_values(P, R, 0.5): no answer within "
+            "3 s",
+        }),
+    },
+    "gambler": {
+        "numpy_sweeps.py": (True, {}),
+        "sutton_loops.py": (True, {}),
+        "ties_largest.py": (True, {}),
+        "bold_play.py": (False, {
+            "V": "p_h=0.55, goal=40: capital 10: expected V*(10) = 0.865852, got "
+            "0.302500",
+            "policy": "capital 2: stake 2 has Q* = 0.303630, the best 0.330687 "
+            "(stakes 1)",
+            "policy value": "playing the policy from capital 10 wins with "
+            "probability 0.302500",
+        }),
+        "ignores_p.py": (False, {
+            "V": "it is V* for p_h = 0.4: is p_h used?",
+        }),
+        "stake_zero.py": (False, {
+            "policy": "capital 1: stake 0 is not allowed, the stakes are 1..1 "
+            "(stake 0 never ends the episode)",
+            "policy value": "not evaluated",
+        }),
+        "missing_max_stake.py": (False, {
+            "V": "p_h=0.25, goal=100: capital 97: expected V*(97) = 0.762972",
+            "policy": "capital 2: stake 1 has Q* = 0.000228, the best 0.000291 "
+            "(stakes 2)",
+        }),
+        "few_sweeps.py": (False, {
+            "V": "p_h=0.55, goal=40: capital 9: expected V*(9) = 0.835969",
+            "policy": "p_h=0.25, goal=100: 6 of 99 stakes not optimal",
+            "policy value": "short by",
+        }),
+        "fixed_goal.py": (False, {
+            "returns": "gambler(0.4, goal=64): V has shape (101,), expected (65,)",
+        }),
+        "v_only.py": (False, {
+            "returns": "gambler(0.25) returned one value, expected a pair (V, "
+            "policy)",
+            "V": "not checked",
+        }),
+        "no_win.py": (False, {
+            "V": "V = 0: is the win (reward 1 on reaching the goal) counted?",
+        }),
+        "hangs.py": (False, {
+            "runs": "gambler(0.25): no answer within 3 s (the limit for one call)",
+        }),
+    },
+    "mc-visits": {
+        "backward.py": (True, {}),
+        "numpy_returns.py": (True, {}),
+        "swapped.py": (False, {
+            "first-visit": "Exercise 5.5: one state, 10 steps of reward 1: expected "
+            "V = [10.0000, 0.0000], got [5.5000, 0.0000]: it is the every-visit "
+            "estimate: is first_visit used?",
+            "unbiased": "first-visit mean 5.63 (-17.7 SE from V)",
+        }),
+        "last_visit.py": (False, {
+            "first-visit": "got [1.0000, 0.0000]: it averages the return after the "
+            "last visit of each episode",
+            "unbiased": "first-visit mean 1.00 (-inf SE from V)",
+        }),
+        "ignores_gamma.py": (False, {
+            "first-visit": "chain 1 (3 states, 5 episodes, gamma=0.9): expected V = "
+            "[-0.6579",
+            "every-visit": "it is the estimate with gamma = 1: is gamma used?",
+        }),
+        "forward_return.py": (False, {
+            "every-visit": "got [10.0000, 0.0000]: it is the first-visit estimate",
+            "unbiased": "every-visit 10.25 (+9.6 SE from (V + 1) / 2 = 5.5)",
+        }),
+        "episode_means.py": (False, {
+            "every-visit": "chain 1 (3 states, 5 episodes, gamma=0.9): expected V = "
+            "[-0.6425, -0.3817, -1.0010, 0.0000], got [-0.5425",
+        }),
+        "terminal_value.py": (False, {
+            "first-visit": "got [10.0000, 10.0000]: the states with no return (1: "
+            "never left, or terminal) must have value 0",
+        }),
+        "hangs.py": (False, {
+            "runs": "mc_values(episodes, 2, 1, first_visit=True): no answer within 3 s",
+        }),
+        "uses_package.py": (False, {
+            "own code": "the file uses rlnotes",
+        }),
+    },
+    "bandit": {
+        "numpy_agent.py": (True, {}),
+        "pure_python.py": (True, {}),
+        "explore_others.py": (False, {
+            "exploration": "epsilon 1: the arms were drawn [233, 258, 232, 277, 0] "
+            "times in 1000 pulls",
+        }),
+        "greedy_only.py": (False, {
+            "exploration": "epsilon 0.1: 0.0% of 2000 pulls were not the greedy arm",
+        }),
+        "inverted.py": (False, {
+            "greedy": "act() returned arm 2 11 times of 50, expected always 4",
+            "exploration": "72.1% of 2000 pulls were not the greedy arm",
+            "tracking": "alpha 0.1 chose the new best arm in 19.5% of the last 250",
+        }),
+        "ignores_alpha.py": (False, {
+            "rule alpha=0.1": "it is the sample average: is alpha used?",
+            "tracking": "in 7.6% of the last 250 steps",
+        }),
+        "always_constant.py": (False, {
+            "rule 1/N(a)": "it is a constant step 0.1: alpha=None means "
+            "step 1/N(a)",
+        }),
+        "counts_from_one.py": (False, {
+            "rule 1/N(a)": "reward 1 of arm 3 moved Q[3] by (r - Q) / 2, "
+            "not / 1: does N(a) start at 1?",
+        }),
+        "all_arms.py": (False, {
+            "rule alpha=0.5": "learn(3, 2.282) changed other arms: only Q[3] may move",
+        }),
+        "no_q.py": (False, {
+            "rule 1/N(a)": "AttributeError: 'EpsilonGreedy' object has no "
+            "attribute 'Q': the grader reads the estimates from the attribute Q",
+        }),
+        "hangs.py": (False, {
+            "runs": "step 1: learn, then act: no answer within 3 s",
+        }),
+    },
+}  # fmt: skip
+
+CASES = [(p, name) for p, files in EXPECTED.items() for name in sorted(files)]
+
+
+@pytest.mark.parametrize("project", sorted(EXPECTED))
+def test_every_submission_has_an_expectation(project):
+    files = sorted(p.name for p in (SUBMISSIONS / project).glob("*.py"))
+    assert sorted(EXPECTED[project]) == files
+
+
+@pytest.mark.parametrize(("project", "name"), CASES)
+def test_submission_verdict_and_message(project, name):
+    passes, messages = EXPECTED[project][name]
+    limits = HANG_LIMITS if name.startswith("hangs") else None
+    report = functions.grade(
+        grade.PROJECTS[project], SUBMISSIONS / project / name, limits=limits
+    )
+    text = report.text()
+    assert report.passed is passes, text
+    found = {c.name: c for c in report.criteria}
+    for key, fragment in messages.items():
+        assert key in found and not found[key].passed, text
+        assert fragment in " ".join([found[key].detail, *found[key].notes]), text
+    assert all(c.detail for c in report.criteria if not c.passed)
+
+
+def test_the_command_line_runs_a_project_and_lists_them(capsys):
+    path = SUBMISSIONS / "mrp-values" / "solve.py"
+    assert grade.main(["mrp-values", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("rlnotes.grade mrp-values: solve.py")
+    assert out.rstrip().endswith("RESULT: PASS (all 6 criteria)")
+    with pytest.raises(SystemExit):
+        grade.main(["--help"])
+    help_text = capsys.readouterr().out
+    for name, project in grade.PROJECTS.items():
+        assert name in help_text and project.function in help_text
+    with pytest.raises(SystemExit):
+        grade.main(["mrp-values", "--help"])
+    help_text = capsys.readouterr().out
+    for words in ["mrp_values(P, R, gamma)", "row-stochastic", "absorbing",
+                  f"{mrp_values.TOLERANCE:g} * (1 + max |V*|)", "student MRP",
+                  "own code", "nobody"]:  # fmt: skip
+        assert words in help_text, words
+
+
+def test_a_file_alone_is_still_chapter_8s_assignment():
+    done = subprocess.run(
+        [sys.executable, "-m", "rlnotes.grade", str(SUBMISSIONS / "correct.py"),
+         "--rules-only", "--agent", "SarsaAgent"],
+        capture_output=True, text=True, check=False, timeout=60,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stdout
+    assert "chapter 8: SARSA and Q-learning" in done.stdout
+
+
+def test_only_plain_data_crosses_the_pipe(tmp_path):
+    path = tmp_path / "odd.py"
+    path.write_text(
+        "import numpy as np\n\n\ndef mrp_values(P, R, gamma):\n"
+        "    assert type(P) is np.ndarray and P.dtype == float\n"
+        "    return [np.float32(1.0), object()]\n"
+    )
+    report = functions.grade(grade.PROJECTS["mrp-values"], path)
+    found = {c.name: c for c in report.criteria}
+    assert "returned object <object object" in found["student MRP"].notes[0]
+
+
+def test_the_hidden_cases_are_fixed_and_solvable():
+    first, again = mrp_values.cases(), mrp_values.cases()
+    for group, rows in first.items():
+        for (name, P, R, gamma, _), (_, P2, R2, _, _) in zip(
+            rows, again[group], strict=True
+        ):
+            assert np.array_equal(P, P2) and np.array_equal(R, R2), name
+            assert np.allclose(P.sum(axis=1), 1.0) and 0 <= gamma <= 1, name
+    assert sum(map(len, first.values())) == 15
+
+
+def _greedy(p_h, goal, V, last):
+    """Stakes greedy on ``V`` with ties within gambler.TIE, the first or the last."""
+    s, stakes = np.arange(1, goal)[:, None], np.arange(1, goal // 2 + 1)[None, :]
+    W = V.copy()
+    W[goal] = 1.0
+    win, lose = W[np.minimum(s + stakes, goal)], W[np.maximum(s - stakes, 0)]
+    allowed = stakes <= np.minimum(s, goal - s)
+    Q = np.where(allowed, p_h * win + (1 - p_h) * lose, -np.inf)
+    near = Q >= Q.max(axis=1, keepdims=True) - gambler.TIE * (1 - 1e-9)
+    pick = near.shape[1] - 1 - near[:, ::-1].argmax(axis=1) if last else near.argmax(1)
+    return np.concatenate([[0], pick + 1, [0]])
+
+
+@pytest.mark.parametrize(("p_h", "goal"), gambler.CASES)
+def test_a_v_within_tolerance_and_its_greedy_stakes_pass(p_h, goal):
+    """The policy tolerance, 2 TOLERANCE_V + TIE, is what a correct submission
+    needs: V* moved by up to TOLERANCE_V (random and one-sided), with ties within
+    TIE broken either way, passes V, policy and policy value."""
+    goal = goal or 100
+    _, star, _ = gambler.solution(p_h, goal)
+    rng = np.random.default_rng(7)
+    shifts = [rng.choice([-1.0, 1.0], size=goal + 1) for _ in range(20)]
+    shifts += [rng.uniform(-1, 1, size=goal + 1) for _ in range(20)]
+    shifts += [np.ones(goal + 1), -np.ones(goal + 1), (-1.0) ** np.arange(goal + 1)]
+    for shift in shifts:
+        V = star + gambler.TOLERANCE_V * (1 - 1e-9) * shift
+        assert gambler.check_v(p_h, goal, V) == ""
+        for last in (False, True):
+            policy = _greedy(p_h, goal, V, last)
+            assert gambler.check_policy(p_h, goal, policy) == ""
+            assert gambler.check_value(p_h, goal, policy) == ""
+
+
+def _worst_accepted(mdp, star, Q, goal):
+    """The least value of a policy made of stakes the policy criterion accepts."""
+    ok = Q >= Q.max(axis=1, keepdims=True) - gambler.TOLERANCE_Q
+    W = star.copy()
+    for _ in range(100_000):
+        new = np.where(ok, q_from_v(mdp, W), np.inf)[1:goal].min(axis=1)
+        change = np.abs(new - W[1:goal]).max()
+        W[1:goal] = new
+        if change < 1e-15:
+            return W
+    raise AssertionError("no convergence")
+
+
+@pytest.mark.parametrize(("p_h", "goal"), gambler.CASES)
+def test_accepted_stakes_are_ties_and_wrong_ones_are_far(p_h, goal):
+    """On the hidden cases the stakes within TOLERANCE_Q of the best are exact ties
+    (no policy of accepted stakes loses more than 1e-15, far below TOLERANCE_PI:
+    the policy and policy value criteria agree), and the smallest gap of a stake
+    that is not optimal is 1.97e-5 (at p_h = 0.55), 1.6 x TOLERANCE_Q."""
+    goal = goal or 100
+    mdp, star, Q = gambler.solution(p_h, goal)
+    gap = (Q.max(axis=1, keepdims=True) - Q)[1:goal]
+    gap = gap[np.isfinite(gap)]
+    assert not ((gap > 1e-12) & (gap <= gambler.TOLERANCE_Q)).any()
+    assert gap[gap > 1e-12].min() > 1.6 * gambler.TOLERANCE_Q
+    worst = _worst_accepted(mdp, star, Q, goal)
+    assert (star - worst).max() < 1e-15 < gambler.TOLERANCE_PI
+
+
+def test_the_bandit_grader_measures_locally_what_it_measures_in_the_sandbox():
+    """benchmarks/grade_bandit.py calibrates with LocalObjects: the same agents,
+    seeded alike, give the shares the sandboxed grader reports."""
+    path = SUBMISSIONS / "bandit" / "pure_python.py"
+    report = functions.grade(grade.PROJECTS["bandit"], path)
+    found = {c.name: c.detail for c in report.criteria}
+    spec = importlib.util.spec_from_file_location("pure_python", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    share = bandit.track(functions.LocalObjects(module.EpsilonGreedy))
+    assert f"in {share['constant']:.1%} of the last" in found["tracking"]
+    assert f"sample averages in {share['sample']:.1%}" in found["tracking"]
+    assert share["constant"] >= bandit.TRACKING > share["sample"]
+
+
+def test_a_class_project_reports_a_missing_class_and_bad_methods(tmp_path):
+    path = tmp_path / "odd.py"
+    path.write_text(
+        "class Greedy:\n    pass\n\n\nclass EpsilonGreedy:\n"
+        "    def __init__(self, k):\n        pass\n\n"
+        "    @staticmethod\n    def act():\n        return 0\n"
+    )
+    report = functions.grade(grade.PROJECTS["bandit"], path)
+    api = {c.name: c for c in report.criteria}["API"]
+    assert not api.passed
+    for words in ["EpsilonGreedy(k) cannot be called as EpsilonGreedy(k, epsilon, "
+                  "alpha=..., seed=...)", "act must be a plain method",
+                  "learn(self, a, r) is not defined"]:  # fmt: skip
+        assert words in api.detail, api.detail
+    path.write_text("class Greedy:\n    pass\n")
+    report = functions.grade(grade.PROJECTS["bandit"], path)
+    assert "class EpsilonGreedy not found (classes in the file: Greedy)" in (
+        report.criteria[-1].detail
+    )
+
+
+def test_first_visit_is_unbiased_on_the_graders_own_episodes():
+    """The verdict of *unbiased* is not random (fixed episodes): the reference
+    answers pass it with a wide margin, and the two estimates swapped fail."""
+
+    def reference(episodes, n, gamma, first_visit, what):
+        return mc_visits.expected(episodes, n, gamma, first_visit)
+
+    def swapped(episodes, n, gamma, first_visit, what):
+        return mc_visits.expected(episodes, n, gamma, not first_visit)
+
+    V = 1 / (1 - mc_visits.STAY)
+    m1, se1, m2, se2 = mc_visits.biased_means(reference)
+    assert abs(m1 - V) < 1.5 * se1 and abs(m2 - (V + 1) / 2) < 1.5 * se2
+    m1, se1, m2, se2 = mc_visits.biased_means(swapped)
+    assert abs(m1 - V) > 10 * se1 and abs(m2 - (V + 1) / 2) > 5 * se2
+    # every-visit's estimate from an episode of k steps is (k + 1) / 2
+    for k in (1, 2, 7):
+        episode = [[0, 1.0, 0]] * (k - 1) + [[0, 1.0, 1]]
+        assert mc_visits.expected([episode], 2, 1.0, False)[0] == (k + 1) / 2
