@@ -131,7 +131,7 @@ def test_figure_5_4_published_numbers():
 
 
 def test_blackjack_mc_control_finds_most_of_pi_star():
-    out = op.blackjack_mc_control(200_000, seed=0, batch=10_000, checkpoints=[20_000])
+    out = bj.off_policy_mc_control(200_000, seed=0, batch=10_000, checkpoints=[20_000])
     optimum = bj.exact()
     Q, pi, C = out[200_000]
     assert (C > 0).all()  # the random behaviour tries every pair
@@ -147,7 +147,7 @@ def test_blackjack_mc_control_published_comparison():
     # on-policy (epsilon = 0.1) at every checkpoint, 0.0069 against 0.0131 at the end
     marks = [5_000, 10_000, 20_000, 50_000, 100_000, 200_000, 500_000]
     optimum = bj.exact()
-    off = op.blackjack_mc_control(500_000, seed=0, batch=10_000, checkpoints=marks)
+    off = bj.off_policy_mc_control(500_000, seed=0, batch=10_000, checkpoints=marks)
     on = bj.mc_control(500_000, seed=0, epsilon=0.1, batch=10_000, checkpoints=marks)
     lost_off = [(optimum.V - bj.exact(off[n][1]).V).mean() for n in marks]
     lost_on = [(optimum.V - bj.exact(on[n][1]).V).mean() for n in marks]
@@ -161,7 +161,7 @@ def test_blackjack_mc_control_published_comparison():
 
 def test_blackjack_mc_control_weights_by_hand():
     # one batch of 4 episodes: recompute C from the definition
-    out = op.blackjack_mc_control(4, seed=1, batch=4)
+    out = bj.off_policy_mc_control(4, seed=1, batch=4)
     rng = np.random.default_rng(1)
     ep, s, a, reward = bj.play_random(4, rng)
     pi = np.asarray(bj.stick_on(20)).ravel()

@@ -45,6 +45,7 @@ __all__ = [
     "mc_control",
     "mc_es",
     "mc_prediction",
+    "off_policy_mc_control",
     "play",
     "play_random",
     "stick_on",
@@ -280,6 +281,12 @@ def _improve(episodes, total, N, pi, out, mark) -> np.ndarray:
     ep, s, a, reward = episodes
     total += np.bincount(2 * s + a, reward[ep], minlength=400)
     N += np.bincount(2 * s + a, minlength=400)
+    return _greedy(total, N, pi, out, mark)
+
+
+def _greedy(total, N, pi, out, mark) -> np.ndarray:
+    """The policy greedy in ``Q = total / N`` (0 where ``N = 0``; ties keep ``pi``'s
+    action); at a checkpoint ``mark``, record ``(Q, pi, N)`` in ``out``."""
     Q = np.divide(total, N, out=np.zeros(400), where=N > 0).reshape(200, 2)
     pi = np.where(
         Q[:, HIT] > Q[:, STICK], HIT, np.where(Q[:, HIT] < Q[:, STICK], STICK, pi)
@@ -530,3 +537,47 @@ def play_random(episodes: int, seed=None, start=None):
         starts = np.tile([usable, total, up, STICK], (episodes, 1))
     pi = np.full(200, STICK)  # overridden: every action is random (epsilon = 1)
     return _simulate(rng, pi, episodes, starts, epsilon=np.ones(episodes))
+
+
+def off_policy_mc_control(
+    episodes: int, seed: int | None = None, batch: int = 1000, checkpoints=()
+) -> dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Off-policy every-visit MC control with weighted IS (S&B section 5.7).
+
+    The behaviour policy ``b`` hits or sticks with probability 1/2 from the deal
+    (:func:`play_random`); the target policy ``pi`` is greedy in ``Q`` (a tie keeps
+    the current action). Backwards through each episode, ``W`` starts at 1:
+    ``C(S_t, A_t) += W``, ``Q(S_t, A_t) += W / C (G - Q)``; the loop stops after a
+    step whose action is not ``pi(S_t)``; otherwise ``W *= 1 / b(A_t | S_t) = 2``.
+    Episodes run ``batch`` at a time with ``pi`` fixed within a batch (its greedy
+    actions and the check ``A_t = pi(S_t)``); ``Q`` is the ``C``-weighted mean of
+    all weighted returns, whatever the order. Returns ``{n: (Q, pi, C)}`` as
+    :func:`mc_control` does (``C`` in place of the counts).
+
+    >>> out = off_policy_mc_control(2000, seed=0)
+    >>> Q, pi, C = out[2000]
+    >>> Q.shape, pi.shape, bool((C >= 0).all())
+    ((2, 10, 10, 2), (2, 10, 10), True)
+    """
+    marks = _checkpoints(episodes, [int(c) for c in checkpoints])
+    batch = _checks.positive_int("batch", batch, allow_zero=False)
+    rng = np.random.default_rng(seed)
+    pi = np.asarray(stick_on(20)).ravel()
+    WG, C, out = np.zeros(400), np.zeros(400), {}
+    for size, mark in _chunks(marks, batch):
+        ep, s, a, reward = play_random(size, rng)
+        order = np.argsort(ep, kind="stable")  # by episode, in time order
+        ep, s, a = ep[order], s[order], a[order]
+        length = np.bincount(ep, minlength=size)
+        first = np.cumsum(length) - length
+        t = np.arange(len(ep)) - first[ep]
+        # the last step whose action pi would not take: updates stop there
+        miss = np.full(size, -1)
+        np.maximum.at(miss, ep, np.where(a != pi[s], t, -1))
+        use = t >= miss[ep]
+        W = 2.0 ** (length[ep] - 1 - t)
+        key = 2 * s[use] + a[use]
+        WG += np.bincount(key, W[use] * reward[ep[use]], minlength=400)
+        C += np.bincount(key, W[use], minlength=400)
+        pi = _greedy(WG, C, pi, out, mark)
+    return out
