@@ -1,9 +1,10 @@
-"""The 10-armed testbed (rlnotes.bandits) reproduces S&B Figures 2.2-2.4."""
+"""The 10-armed testbed (rlnotes.bandits) and the drivers of S&B Figures 2.2-2.6
+(rlnotes.experiments.bandits) reproduce the book."""
 
 import numpy as np
 import pytest
 
-from rlnotes import bandits
+from rlnotes import bandits, experiments
 
 
 def test_testbed_q_star_is_standard_normal():
@@ -38,7 +39,7 @@ def test_ties_are_broken_at_random():
 
 @pytest.fixture(scope="module")
 def figure_2_2():
-    return bandits.figure_2_2(runs=2000, steps=1000, seed=0)
+    return experiments.figure_2_2(runs=2000, steps=1000, seed=0)
 
 
 def test_figure_2_2_shape(figure_2_2):
@@ -60,7 +61,7 @@ def test_figure_2_2_shape(figure_2_2):
 
 
 def test_figure_2_3_optimistic_initial_values():
-    results = bandits.figure_2_3(runs=1000, steps=1000, seed=0)
+    results = experiments.figure_2_3(runs=1000, steps=1000, seed=0)
     optimistic = results["optimistic, greedy"].optimal
     realistic = results["realistic, epsilon-greedy"].optimal
     # step 11: every arm has been tried once and disappointed; the best looks best
@@ -72,7 +73,7 @@ def test_figure_2_3_optimistic_initial_values():
 
 
 def test_figure_2_4_ucb():
-    results = bandits.figure_2_4(runs=1000, steps=1000, seed=0)
+    results = experiments.figure_2_4(runs=1000, steps=1000, seed=0)
     ucb = results["UCB, c = 2"].average_reward
     eps = results["epsilon-greedy, epsilon = 0.1"].average_reward
     assert ucb[100:].mean() > eps[100:].mean() + 0.05
@@ -212,7 +213,7 @@ def test_gradient_with_baseline_ignores_a_shift_of_every_reward():
 
 
 def test_figure_2_5_gradient_bandit():
-    results = bandits.figure_2_5(runs=2000, steps=1000, seed=0)
+    results = experiments.figure_2_5(runs=2000, steps=1000, seed=0)
     final = {name: r.optimal[-100:].mean() for name, r in results.items()}
     # the standard error of a step's % optimal is at most sqrt(0.25 / 2000) = 1.1
     # points (the mean of 100 correlated steps is no noisier), so these margins
@@ -233,7 +234,7 @@ def test_figure_2_5_gradient_bandit():
 
 @pytest.fixture(scope="module")
 def figure_2_6():
-    return bandits.figure_2_6(runs=2000, steps=1000, seed=0)
+    return experiments.figure_2_6(runs=2000, steps=1000, seed=0)
 
 
 def test_figure_2_6_grids(figure_2_6):
@@ -277,7 +278,7 @@ def test_figure_2_6_ucb_performs_best(figure_2_6):
 
 
 def test_exercise_2_5_sample_averages_fall_behind():
-    results = bandits.exercise_2_5(runs=500, steps=10_000, seed=0)
+    results = experiments.exercise_2_5(runs=500, steps=10_000, seed=0)
     averages, constant = results["sample averages"], results["constant alpha = 0.1"]
     last = slice(-1000, None)
     assert constant.optimal[last].mean() > averages.optimal[last].mean() + 0.2

@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from rlnotes import bandits, plotting  # noqa: E402
+from rlnotes import bandits, experiments, plotting  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -105,8 +105,8 @@ def study():
     run_reward = np.stack(
         [bandits.simulate(bed, 20, c=c, seed=1).run_reward for c in (0.25, 1.0, 4.0)]
     )
-    ucb = bandits.ParameterStudy("c", np.array([0.25, 1.0, 4.0]), run_reward, 20)
-    eps = bandits.ParameterStudy("epsilon", np.array([1 / 8]), run_reward[:1], 20)
+    ucb = experiments.ParameterStudy("c", np.array([0.25, 1.0, 4.0]), run_reward, 20)
+    eps = experiments.ParameterStudy("epsilon", np.array([1 / 8]), run_reward[:1], 20)
     return {"UCB": ucb, "epsilon-greedy": eps}
 
 
@@ -138,6 +138,6 @@ def test_bandit_parameter_study_rejects_bad_input(study):
         plotting.bandit_parameter_study([study["UCB"]])
     with pytest.raises(TypeError, match=r"study\['x'\] must be a ParameterStudy"):
         plotting.bandit_parameter_study({"x": 1.0})
-    other = bandits.ParameterStudy("c", np.array([1.0]), np.zeros((1, 5)), 50)
+    other = experiments.ParameterStudy("c", np.array([1.0]), np.zeros((1, 5)), 50)
     with pytest.raises(ValueError, match=r"one number of steps, got \[20, 50\]"):
         plotting.bandit_parameter_study({"a": study["UCB"], "b": other})

@@ -18,7 +18,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "rlnotes"
 
 #: Lowest first. A module may import from its own layer or a lower one; the
 #: cycle check keeps imports inside a layer honest. ``grading.*`` are the modules
-#: of the grading subpackage; ``__init__`` is the package itself.
+#: of the grading subpackage; ``__init__`` is the package itself. The book's
+#: experiment drivers (``experiments.*``) sit above all they compose.
 LAYERS = [
     ["_checks"],
     ["_sampling", "_storage", "_toytext", "_registration", "chains", "returns"],
@@ -31,6 +32,7 @@ LAYERS = [
     ["mc"],
     ["td", "batch", "blackjack"],
     ["offpolicy", "helpers"],
+    ["experiments", "experiments.*"],
     ["plotting", "plotting.*", "grading", "grading.*", "grade"],
     ["__init__"],
 ]

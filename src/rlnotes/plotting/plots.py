@@ -362,9 +362,10 @@ def bandit_curves(results, *, ax=None, window: int = 1):
     Parameters
     ----------
     results
-        A mapping ``{name: BanditResult}``, as :func:`rlnotes.bandits.figure_2_2`,
-        ``figure_2_3`` and ``figure_2_4`` return it; a number key is read as an
-        epsilon (legend "ε = 0.1"), a string key is the legend entry.
+        A mapping ``{name: BanditResult}``, as
+        :func:`rlnotes.experiments.figure_2_2`, ``figure_2_3`` and ``figure_2_4``
+        return it; a number key is read as an epsilon (legend "ε = 0.1"), a
+        string key is the legend entry.
     ax
         ``None`` (a new figure) or two Axes: reward on the first, % optimal on
         the second.
@@ -424,7 +425,7 @@ def bandit_parameter_study(study, *, ax=None):
     ----------
     study
         A mapping ``{method: ParameterStudy}``, as
-        :func:`rlnotes.bandits.figure_2_6` returns it.
+        :func:`rlnotes.experiments.figure_2_6` returns it.
     ax
         ``None`` (a new figure) or the Axes to draw on.
 
@@ -432,7 +433,7 @@ def bandit_parameter_study(study, *, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    from ..bandits import ParameterStudy
+    from ..experiments.bandits import ParameterStudy
 
     _mapping_of("study", study, ParameterStudy)
     steps = sorted({s.steps for s in study.values()})

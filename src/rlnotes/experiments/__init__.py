@@ -1,0 +1,37 @@
+"""The experiment drivers of the book's figures: one function per figure or example
+of Sutton & Barto (2018), named after it, deterministic for a seed, headless.
+
+The library modules (:mod:`rlnotes.bandits`, :mod:`rlnotes.td`,
+:mod:`rlnotes.offpolicy`, ...) hold the algorithms; a driver here only composes
+them into the runs, the averages and the errors a figure plots. By topic:
+
+- :mod:`rlnotes.experiments.bandits` (chapter 10): Figures 2.2-2.6 and
+  Exercise 2.5 on the k-armed testbed.
+
+Every driver is also a name of this package: ``rl.experiments.figure_2_2(...)``.
+
+>>> import rlnotes as rl
+>>> curves = rl.experiments.figure_2_2(runs=50, steps=20, seed=0)
+>>> sorted(curves), curves[0.1].average_reward.shape
+([0.0, 0.01, 0.1], (20,))
+"""
+
+from .bandits import (
+    ParameterStudy,
+    exercise_2_5,
+    figure_2_2,
+    figure_2_3,
+    figure_2_4,
+    figure_2_5,
+    figure_2_6,
+)
+
+__all__ = [
+    "ParameterStudy",
+    "exercise_2_5",
+    "figure_2_2",
+    "figure_2_3",
+    "figure_2_4",
+    "figure_2_5",
+    "figure_2_6",
+]
