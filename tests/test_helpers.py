@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import rlnotes as rl
-from rlnotes import helpers
+from rlnotes import experiments, helpers
 
 
 def coin(s, rng):
@@ -131,7 +131,7 @@ def test_greedy_episode_transitions():
 
 
 def test_example_6_2_reproduces_chapter_6():
-    curves = helpers.example_6_2({"TD": (0.1,)}, runs=100)
+    curves = experiments.example_6_2({"TD": (0.1,)}, runs=100)
     curve = curves[("TD", 0.1)]
     assert len(curve) == 101
     # chapter 6's table (100 runs, seed 0): RMS after 10 and 100 episodes, mean over
@@ -141,7 +141,7 @@ def test_example_6_2_reproduces_chapter_6():
     assert round(curve[1:].mean(), 3) == 0.068
     # every method and step size sees the same episodes: the TD curve does not
     # depend on which other curves are computed with it
-    both = helpers.example_6_2({"MC": (0.02,), "TD": (0.05, 0.1)}, runs=100)
+    both = experiments.example_6_2({"MC": (0.02,), "TD": (0.05, 0.1)}, runs=100)
     np.testing.assert_array_equal(both[("TD", 0.1)], curve)
     with pytest.raises(ValueError):
-        helpers.example_6_2({"Sarsa": (0.1,)})
+        experiments.example_6_2({"Sarsa": (0.1,)})

@@ -6,7 +6,9 @@ The library modules (:mod:`rlnotes.bandits`, :mod:`rlnotes.td`,
 them into the runs, the averages and the errors a figure plots. By topic:
 
 - :mod:`rlnotes.experiments.bandits` (chapter 10): Figures 2.2-2.6 and
-  Exercise 2.5 on the k-armed testbed.
+  Exercise 2.5 on the k-armed testbed;
+- :mod:`rlnotes.experiments.prediction` (chapter 6): Example 6.2, TD(0) against
+  constant-alpha MC on the random walk.
 
 Every driver is also a name of this package: ``rl.experiments.figure_2_2(...)``.
 
@@ -25,9 +27,11 @@ from .bandits import (
     figure_2_5,
     figure_2_6,
 )
+from .prediction import example_6_2
 
 __all__ = [
     "ParameterStudy",
+    "example_6_2",
     "exercise_2_5",
     "figure_2_2",
     "figure_2_3",
