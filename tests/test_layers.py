@@ -18,8 +18,9 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "rlnotes"
 
 #: Lowest first. A module may import from its own layer or a lower one; the
 #: cycle check keeps imports inside a layer honest. ``grading.*`` are the modules
-#: of the grading subpackage; ``__init__`` is the package itself. The book's
-#: experiment drivers (``experiments.*``) sit above all they compose.
+#: of the grading subpackage; ``__init__`` is the package itself. The learning
+#: cores (mc, td, offpolicy) sit below the games that use them (blackjack), and
+#: the book's experiment drivers (``experiments.*``) above all they compose.
 LAYERS = [
     ["_checks"],
     ["_sampling", "_storage", "_toytext", "_registration", "chains", "returns"],
@@ -30,8 +31,8 @@ LAYERS = [
     ["envs", "agents", "runs"],
     ["_episodes", "wrappers", "traces", "planning", "fa"],
     ["mc"],
-    ["td", "batch", "blackjack"],
-    ["offpolicy", "helpers"],
+    ["td", "batch", "offpolicy"],
+    ["blackjack", "helpers"],
     ["experiments", "experiments.*"],
     ["plotting", "plotting.*", "grading", "grading.*", "grade"],
     ["__init__"],

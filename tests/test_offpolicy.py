@@ -1,4 +1,5 @@
-"""Off-policy learning (rlnotes.offpolicy): the importance-sampling estimators and
+"""Off-policy learning (rlnotes.offpolicy, rlnotes.experiments.offpolicy and
+rlnotes.blackjack.off_policy_mc_control): the importance-sampling estimators and
 S&B's Examples 5.4 and 5.5, off-policy MC control on blackjack, and n-step tree
 backup / IS n-step SARSA against a line-by-line transcription of S&B's boxes."""
 
@@ -7,7 +8,7 @@ import pytest
 
 import rlnotes as rl
 from rlnotes import blackjack as bj
-from rlnotes import examples
+from rlnotes import examples, experiments
 from rlnotes import offpolicy as op
 
 # --- Example 5.4 ------------------------------------------------------------------
@@ -18,7 +19,7 @@ def test_example_5_4_value_is_the_books():
     # episodes using the target policy and averaging their returns": a sample mean
     # of returns in [-1, 1], so its standard error is at most
     # sqrt(1 - v^2) / 10^4 < 1e-4. The exact DP value must lie within 2 of those.
-    v = op.example_5_4_value()
+    v = experiments.example_5_4_value()
     se = np.sqrt(1 - v**2) / 1e4
     assert abs(v - (-0.27726)) < 2 * se
     assert round(v, 4) == -0.2772  # the digits the chapter prints
@@ -34,17 +35,17 @@ def test_example_5_4_value_matches_sampling_the_target_policy():
     # the ratios are 0 or 2^T and their mean is 1 (E_b[rho] = 1)
     assert set(np.unique(rho)) <= {0.0} | {2.0**k for k in range(1, 10)}
     assert abs(rho.mean() - 1) < 0.02
-    assert abs(op.ordinary_is(rho, reward)[-1] - op.example_5_4_value()) < 0.02
+    assert abs(op.ordinary_is(rho, reward)[-1] - experiments.example_5_4_value()) < 0.02
 
 
 def test_weighted_mse_below_ordinary_at_fixed_seed():
-    r = op.figure_5_3(runs=100, episodes=10_000, seed=0)  # S&B's 100 runs
+    r = experiments.figure_5_3(runs=100, episodes=10_000, seed=0)  # S&B's 100 runs
     mo, mw = r.mse("ordinary"), r.mse("weighted")
     for n in (1, 10, 100, 1000, 10_000):
         assert mw[n - 1] < mo[n - 1], n
     assert mw[:1000].mean() < mo[:1000].mean()
     assert mo[-1] < 0.01  # both go to 0, as in Figure 5.3
-    assert r.value == op.example_5_4_value()
+    assert r.value == experiments.example_5_4_value()
 
 
 # --- the estimators -------------------------------------------------------------
@@ -76,7 +77,7 @@ def test_importance_ratios_need_coverage():
     with pytest.raises(ValueError, match="rho"):
         op.ordinary_is([-1.0], [1.0])
     with pytest.raises(ValueError, match="which"):
-        op.figure_5_3(1, 10).mse("both")
+        experiments.figure_5_3(1, 10).mse("both")
 
 
 # --- Example 5.5 ------------------------------------------------------------------
@@ -90,7 +91,7 @@ def test_infinite_variance_mdp():
 
 
 def test_example_5_5_returns_distribution():
-    rho, G = op.example_5_5_returns(400_000, seed=2)
+    rho, G = experiments.example_5_5_returns(400_000, seed=2)
     # P(all left, length k) = 0.45^(k - 1) 0.05 under b; rho = 2^k there
     for k in (1, 2, 3):
         p = np.mean((G == 1) & (rho == 2.0**k))
@@ -101,7 +102,7 @@ def test_example_5_5_returns_distribution():
 
 
 def test_figure_5_4_ordinary_is_far_from_one():
-    n, o, w = op.figure_5_4(runs=10, episodes=100_000, seed=0)
+    n, o, w = experiments.figure_5_4(runs=10, episodes=100_000, seed=0)
     assert n[0] == 1 and n[-1] == 100_000
     assert np.all(w[:, -1] == 1.0)
     assert np.abs(o[:, -1] - 1).max() > 0.05  # after 10^5 episodes: not converged
@@ -110,10 +111,10 @@ def test_figure_5_4_ordinary_is_far_from_one():
 def test_figure_5_4_weighted_settles_at_the_first_all_left_episode():
     # the chapter prints, per run, the episode from which weighted IS is exactly 1:
     # it must be the run's first episode with rho > 0, not the next plotted count
-    n, o, w = op.figure_5_4(runs=10, episodes=1000, seed=0)
+    n, o, w = experiments.figure_5_4(runs=10, episodes=1000, seed=0)
     rng = np.random.default_rng(0)  # figure_5_4 samples run after run from it
     for row in w:
-        rho, G = op.example_5_5_returns(1000, rng)
+        rho, G = experiments.example_5_5_returns(1000, rng)
         first = int(np.argmax(rho > 0)) + 1
         assert n[(row == 1.0).argmax()] == first
         assert np.all(row[n >= first] == 1.0) and np.all(row[n < first] == 0.0)
@@ -121,7 +122,7 @@ def test_figure_5_4_weighted_settles_at_the_first_all_left_episode():
 
 def test_figure_5_4_published_numbers():
     # the chapter's Figure 5.4 cell: ten runs of a million episodes, seed 0
-    n, o, w = op.figure_5_4(runs=10, episodes=1_000_000, seed=0)
+    n, o, w = experiments.figure_5_4(runs=10, episodes=1_000_000, seed=0)
     assert (round(o[:, -1].min(), 3), round(o[:, -1].max(), 3)) == (0.718, 1.317)
     settled = n[(w == 1.0).argmax(axis=1)].tolist()
     assert settled == [7, 8, 2, 4, 3, 4, 1, 3, 6, 27]
@@ -324,7 +325,7 @@ def test_tree_backup_learns_q_pi_off_policy():
 def test_off_policy_study_tree_backup_beats_importance_sampling():
     mdp = examples.random_walk()
     pi = np.tile([0.1, 0.9], (mdp.n_states, 1))
-    out = op.off_policy_study(
+    out = experiments.off_policy_study(
         mdp, pi, rl.uniform_policy(mdp), 3, ns=(4,), alphas=(0.4,), runs=50
     )
     assert out["tree backup", 4][0] < out["IS n-step SARSA", 4][0]
@@ -336,7 +337,7 @@ def test_off_policy_study_published_claims():
     mdp = examples.random_walk()
     pi = np.tile([0.1, 0.9], (mdp.n_states, 1))
     alphas = (0.1, 0.2, 0.4, 0.6, 0.8, 1.0)
-    out = op.off_policy_study(
+    out = experiments.off_policy_study(
         mdp, pi, rl.uniform_policy(mdp), 3, ns=(1, 2, 4), alphas=alphas, seed=0
     )
     for n in (1, 2, 4):

@@ -8,7 +8,9 @@ them into the runs, the averages and the errors a figure plots. By topic:
 - :mod:`rlnotes.experiments.bandits` (chapter 10): Figures 2.2-2.6 and
   Exercise 2.5 on the k-armed testbed;
 - :mod:`rlnotes.experiments.prediction` (chapter 6): Example 6.2, TD(0) against
-  constant-alpha MC on the random walk.
+  constant-alpha MC on the random walk;
+- :mod:`rlnotes.experiments.offpolicy` (chapter 11): Examples 5.4 and 5.5,
+  Figures 5.3 and 5.4, and the n-step off-policy study.
 
 Every driver is also a name of this package: ``rl.experiments.figure_2_2(...)``.
 
@@ -27,10 +29,21 @@ from .bandits import (
     figure_2_5,
     figure_2_6,
 )
+from .offpolicy import (
+    ISRuns,
+    example_5_4_value,
+    example_5_5_returns,
+    figure_5_3,
+    figure_5_4,
+    off_policy_study,
+)
 from .prediction import example_6_2
 
 __all__ = [
+    "ISRuns",
     "ParameterStudy",
+    "example_5_4_value",
+    "example_5_5_returns",
     "example_6_2",
     "exercise_2_5",
     "figure_2_2",
@@ -38,4 +51,7 @@ __all__ = [
     "figure_2_4",
     "figure_2_5",
     "figure_2_6",
+    "figure_5_3",
+    "figure_5_4",
+    "off_policy_study",
 ]
