@@ -187,14 +187,16 @@ def test_bad_arguments(walk5, call, error):
         call(walk5, pi)
 
 
-# --- Figure 7.2, vectorised (rlnotes.traces) ---------------------------------
+# --- Figure 7.2, vectorised (rlnotes.experiments.traces) ---------------------
 
 
 def test_figure_7_2_intermediate_n_wins_at_scale():
-    from rlnotes import traces
+    from rlnotes import experiments
 
     alphas = (0.2, 0.4, 0.8)
-    rms, _ = traces.figure_7_2_sweep(ns=(1, 4, 512), alphas=alphas, runs=40, seed=0)
+    rms, _ = experiments.figure_7_2_sweep(
+        ns=(1, 4, 512), alphas=alphas, runs=40, seed=0
+    )
     assert rms.shape == (3, 3)
     one, four, mc = rms
     assert four[1] < one[1] - 0.05 and four[1] < mc[1] - 0.2  # alpha = 0.4

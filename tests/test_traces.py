@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import rlnotes as rl
-from rlnotes import examples, runs, td, traces
+from rlnotes import examples, experiments, runs, td, traces
 
 
 @pytest.fixture(scope="module")
@@ -68,7 +68,7 @@ def test_n_step_sweep_equals_the_scalar_function(walk19, walks, n):
 def test_figure_7_2_sweep_equals_the_scalar_experiment(walk19):
     """Figure 7.2's means, recomputed run by run with td.n_step_td_prediction."""
     ns, alphas, n_runs, episodes, seed = (1, 4, 32), (0.2, 0.6), 3, 4, 3
-    mean, se = traces.figure_7_2_sweep(
+    mean, se = experiments.figure_7_2_sweep(
         ns=ns, alphas=alphas, runs=n_runs, episodes=episodes, seed=seed
     )
     rng = np.random.default_rng(seed)
@@ -82,7 +82,7 @@ def test_figure_7_2_sweep_equals_the_scalar_experiment(walk19):
                 H = td.n_step_td_prediction(
                     walk19, pi, episodes, n=n, alpha=alpha, gamma=1.0, history=True
                 )
-                error = H[:, 1:20] - traces.TRUE_19
+                error = H[:, 1:20] - experiments.traces.TRUE_19
                 rms.append(np.sqrt((error**2).mean(axis=1)).mean())
             expected[i, j] = np.mean(rms)
     np.testing.assert_allclose(mean, expected, atol=1e-12)
@@ -146,9 +146,9 @@ def test_lambda_return_runs_follows_the_definition(walks):
 
 def test_lambda_figures_match_the_book():
     lams, alphas = (0.0, 0.8, 1.0), (0.1, 0.4, 0.8)
-    acc, _ = traces.figure_12_6(lams, alphas, runs=30)
-    rep, _ = traces.figure_12_6(lams, alphas, runs=30, traces="replacing")
-    off, _ = traces.figure_12_3(lams, alphas, runs=30)
+    acc, _ = experiments.figure_12_6(lams, alphas, runs=30)
+    rep, _ = experiments.figure_12_6(lams, alphas, runs=30, traces="replacing")
+    off, _ = experiments.figure_12_3(lams, alphas, runs=30)
     # lambda = 0: TD(0) either way; intermediate lambda beats both ends
     np.testing.assert_allclose(acc[0], rep[0], atol=1e-12)
     assert acc[1].min() < acc[0].min() - 0.03 and acc[1].min() < 0.35
@@ -170,7 +170,7 @@ def test_sweep_arguments():
     with pytest.raises(ValueError, match="traces"):
         traces.td_lambda_runs(data, 0.5, 0.1, traces="dutch")
     with pytest.raises(ValueError, match="alphas"):
-        traces.figure_12_6(lams=(0.1, 0.2), alphas=[[0.1], [0.2], [0.3]], runs=2)
+        experiments.figure_12_6(lams=(0.1, 0.2), alphas=[[0.1], [0.2], [0.3]], runs=2)
 
 
 # --- SARSA(lambda)'s traces after one episode ------------------------------------

@@ -9,6 +9,8 @@ them into the runs, the averages and the errors a figure plots. By topic:
   Exercise 2.5 on the k-armed testbed;
 - :mod:`rlnotes.experiments.prediction` (chapter 6): Example 6.2, TD(0) against
   constant-alpha MC on the random walk;
+- :mod:`rlnotes.experiments.traces` (chapter 9): Figures 7.2, 12.3 and 12.6 on
+  the 19-state walk;
 - :mod:`rlnotes.experiments.offpolicy` (chapter 11): Examples 5.4 and 5.5,
   Figures 5.3 and 5.4, and the n-step off-policy study.
 
@@ -38,6 +40,7 @@ from .offpolicy import (
     off_policy_study,
 )
 from .prediction import example_6_2
+from .traces import figure_7_2_sweep, figure_12_3, figure_12_6
 
 __all__ = [
     "ISRuns",
@@ -46,6 +49,8 @@ __all__ = [
     "example_5_5_returns",
     "example_6_2",
     "exercise_2_5",
+    "figure_12_3",
+    "figure_12_6",
     "figure_2_2",
     "figure_2_3",
     "figure_2_4",
@@ -53,5 +58,6 @@ __all__ = [
     "figure_2_6",
     "figure_5_3",
     "figure_5_4",
+    "figure_7_2_sweep",
     "off_policy_study",
 ]
