@@ -9,6 +9,9 @@ them into the runs, the averages and the errors a figure plots. By topic:
   Exercise 2.5 on the k-armed testbed;
 - :mod:`rlnotes.experiments.prediction` (chapter 6): Example 6.2, TD(0) against
   constant-alpha MC on the random walk;
+- :mod:`rlnotes.experiments.control` (chapters 7 and 9): Figure 6.3, SARSA,
+  Expected SARSA and Q-learning on cliff walking, and Figure 7.4, the action
+  values one episode of n-step SARSA changes;
 - :mod:`rlnotes.experiments.traces` (chapter 9): Figures 7.2, 12.3 and 12.6 on
   the 19-state walk;
 - :mod:`rlnotes.experiments.offpolicy` (chapter 11): Examples 5.4 and 5.5,
@@ -31,6 +34,14 @@ from .bandits import (
     figure_2_5,
     figure_2_6,
 )
+from .control import (
+    FIGURE_6_3_METHODS,
+    FIGURE_7_4_MAP,
+    NStepEpisode,
+    cliff_walking,
+    figure_6_3,
+    figure_7_4,
+)
 from .offpolicy import (
     ISRuns,
     example_5_4_value,
@@ -43,6 +54,12 @@ from .prediction import example_6_2
 from .traces import figure_7_2_sweep, figure_12_3, figure_12_6
 
 __all__ = [
+    "FIGURE_6_3_METHODS",
+    "FIGURE_7_4_MAP",
+    "NStepEpisode",
+    "cliff_walking",
+    "figure_6_3",
+    "figure_7_4",
     "ISRuns",
     "ParameterStudy",
     "example_5_4_value",
