@@ -18,7 +18,9 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "rlnotes"
 
 #: Lowest first. A module may import from its own layer or a lower one; the
 #: cycle check keeps imports inside a layer honest. ``grading.*`` are the modules
-#: of the grading subpackage; ``__init__`` is the package itself.
+#: of the grading subpackage; ``__init__`` is the package itself. The learning
+#: cores (mc, td, offpolicy) sit below the games that use them (blackjack), and
+#: the book's experiment drivers (``experiments.*``) above all they compose.
 LAYERS = [
     ["_checks"],
     ["_sampling", "_storage", "_toytext", "_registration", "chains", "returns", "control"],
@@ -29,9 +31,9 @@ LAYERS = [
     ["envs", "agents", "runs"],
     ["_episodes", "wrappers", "traces", "planning", "fa"],
     ["mc"],
-    ["td", "batch", "blackjack"],
-    ["offpolicy", "helpers"],
-    ["experiments"],
+    ["td", "batch", "offpolicy"],
+    ["blackjack", "helpers"],
+    ["experiments", "experiments.*"],
     ["plotting", "plotting.*", "grading", "grading.*", "grade"],
     ["__init__"],
 ]

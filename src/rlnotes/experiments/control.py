@@ -1,4 +1,4 @@
-"""Drivers of the book's figures: one function per figure of Sutton & Barto (2018).
+"""Sutton & Barto's TD control figures (book chapters 7 and 9): Figures 6.3 and 7.4.
 
 Each function runs the experiment of one figure with the package's algorithms and
 returns the numbers the figure plots; the chapters draw them.
@@ -17,11 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _checks
-from .grid import GridMDP, build
-from .models import MDP
-from .offpolicy import Streams, behaviour_streams, n_step_sarsa
-from .runs import control_runs
+from .. import _checks
+from ..grid import GridMDP, build
+from ..models import MDP
+from ..offpolicy import Streams, behaviour_streams, n_step_sarsa
+from ..runs import control_runs
 
 __all__ = [
     "FIGURE_6_3_METHODS",
@@ -175,7 +175,7 @@ def figure_7_4(
     ns = tuple(_checks.positive_int("n", n, allow_zero=False) for n in ns)
     alpha = _checks.unit_interval("alpha", alpha, open_low=True)
     explore = _checks.unit_interval("explore", explore)
-    from .dp import value_iteration
+    from ..dp import value_iteration
 
     mdp = build(FIGURE_7_4_MAP, terminals={"G": 1.0}, gamma=0.9)
     q_star = value_iteration(mdp).Q

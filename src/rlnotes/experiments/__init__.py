@@ -1,0 +1,80 @@
+"""The experiment drivers of the book's figures: one function per figure or example
+of Sutton & Barto (2018), named after it, deterministic for a seed, headless.
+
+The library modules (:mod:`rlnotes.bandits`, :mod:`rlnotes.td`,
+:mod:`rlnotes.offpolicy`, ...) hold the algorithms; a driver here only composes
+them into the runs, the averages and the errors a figure plots. By topic:
+
+- :mod:`rlnotes.experiments.bandits` (chapter 10): Figures 2.2-2.6 and
+  Exercise 2.5 on the k-armed testbed;
+- :mod:`rlnotes.experiments.prediction` (chapter 6): Example 6.2, TD(0) against
+  constant-alpha MC on the random walk;
+- :mod:`rlnotes.experiments.control` (chapters 7 and 9): Figure 6.3, SARSA,
+  Expected SARSA and Q-learning on cliff walking, and Figure 7.4, the action
+  values one episode of n-step SARSA changes;
+- :mod:`rlnotes.experiments.traces` (chapter 9): Figures 7.2, 12.3 and 12.6 on
+  the 19-state walk;
+- :mod:`rlnotes.experiments.offpolicy` (chapter 11): Examples 5.4 and 5.5,
+  Figures 5.3 and 5.4, and the n-step off-policy study.
+
+Every driver is also a name of this package: ``rl.experiments.figure_2_2(...)``.
+
+>>> import rlnotes as rl
+>>> curves = rl.experiments.figure_2_2(runs=50, steps=20, seed=0)
+>>> sorted(curves), curves[0.1].average_reward.shape
+([0.0, 0.01, 0.1], (20,))
+"""
+
+from .bandits import (
+    ParameterStudy,
+    exercise_2_5,
+    figure_2_2,
+    figure_2_3,
+    figure_2_4,
+    figure_2_5,
+    figure_2_6,
+)
+from .control import (
+    FIGURE_6_3_METHODS,
+    FIGURE_7_4_MAP,
+    NStepEpisode,
+    cliff_walking,
+    figure_6_3,
+    figure_7_4,
+)
+from .offpolicy import (
+    ISRuns,
+    example_5_4_value,
+    example_5_5_returns,
+    figure_5_3,
+    figure_5_4,
+    off_policy_study,
+)
+from .prediction import example_6_2
+from .traces import figure_7_2_sweep, figure_12_3, figure_12_6
+
+__all__ = [
+    "FIGURE_6_3_METHODS",
+    "FIGURE_7_4_MAP",
+    "NStepEpisode",
+    "cliff_walking",
+    "figure_6_3",
+    "figure_7_4",
+    "ISRuns",
+    "ParameterStudy",
+    "example_5_4_value",
+    "example_5_5_returns",
+    "example_6_2",
+    "exercise_2_5",
+    "figure_12_3",
+    "figure_12_6",
+    "figure_2_2",
+    "figure_2_3",
+    "figure_2_4",
+    "figure_2_5",
+    "figure_2_6",
+    "figure_5_3",
+    "figure_5_4",
+    "figure_7_2_sweep",
+    "off_policy_study",
+]
