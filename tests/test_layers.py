@@ -23,7 +23,15 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "rlnotes"
 #: the book's experiment drivers (``experiments.*``) above all they compose.
 LAYERS = [
     ["_checks"],
-    ["_sampling", "_storage", "_toytext", "_registration", "chains", "returns", "control"],
+    [
+        "_sampling",
+        "_storage",
+        "_toytext",
+        "_registration",
+        "chains",
+        "returns",
+        "control",
+    ],
     ["schedules", "loop"],
     ["models", "bandits"],
     ["policies", "grid"],
