@@ -8,7 +8,7 @@ import pytest
 import rlnotes as rl
 from rlnotes import agents as A
 from rlnotes import schedules as S
-from rlnotes.loop import rollout
+from rlnotes.learn.loop import rollout
 
 SEEDS = range(5)
 
@@ -325,7 +325,11 @@ def test_schedule_advances_per_finished_episode():
         ({"epsilon": 1.5}, ValueError, r"epsilon must be in \[0, 1\]"),
         ({"epsilon": -0.1}, ValueError, r"epsilon must be in \[0, 1\]"),
         ({"epsilon": "x"}, TypeError, "epsilon must be a real number"),
-        ({"epsilon": lambda k: 0.1}, TypeError, "schedule from rlnotes.schedules"),
+        (
+            {"epsilon": lambda k: 0.1},
+            TypeError,
+            "schedule from rlnotes.learn.schedules",
+        ),
         ({"n_actions": 0}, ValueError, "n_actions must be >= 1"),
         ({"n_actions": 2.5}, TypeError, "n_actions must be an integer"),
         ({"n_actions": True}, TypeError, "n_actions must be an integer"),
@@ -452,7 +456,7 @@ def test_epsilon_follows_the_schedule_the_episode_and_assignments():
     assert agent.epsilon == 0.0 and {agent.predict(0) for _ in range(20)} <= {0, 1}
     with pytest.raises(ValueError, match="episode must be >= 0"):
         agent.episode = -1
-    with pytest.raises(TypeError, match="schedule from rlnotes.schedules"):
+    with pytest.raises(TypeError, match="schedule from rlnotes.learn.schedules"):
         agent.schedule = lambda k: 0.1
 
 
@@ -687,7 +691,7 @@ def test_as_schedule_returns_schedules_as_they_are_and_wraps_numbers():
         assert S.as_schedule(schedule) is schedule
     wrapped = S.as_schedule(0.3)
     assert isinstance(wrapped, S.Constant) and wrapped(7) == 0.3
-    with pytest.raises(TypeError, match="schedule from rlnotes.schedules"):
+    with pytest.raises(TypeError, match="schedule from rlnotes.learn.schedules"):
         S.as_schedule(lambda k: 0.1)
     with pytest.raises(TypeError, match="epsilon must be a real number"):
         S.as_schedule("0.1")

@@ -16,7 +16,7 @@ from badinput import (
     sparse,
 )
 from rlnotes import chains, dp
-from rlnotes.chains import STRUCTURE
+from rlnotes.mdp.chains import STRUCTURE
 
 CASES = Catalogue()
 add = CASES.add

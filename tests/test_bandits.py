@@ -1,4 +1,4 @@
-"""The 10-armed testbed (rlnotes.bandits) and the drivers of S&B Figures 2.2-2.6
+"""The 10-armed testbed (rlnotes.games.bandits) and the drivers of S&B Figures 2.2-2.6
 (rlnotes.experiments.bandits) reproduce the book."""
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Batch updating (rlnotes.batch): S&B Example 6.4 and Figure 6.2."""
+"""Batch updating (rlnotes.learn.batch): S&B Example 6.4 and Figure 6.2."""
 
 from itertools import pairwise
 
@@ -8,7 +8,7 @@ import pytest
 
 import rlnotes as rl
 from rlnotes import batch
-from rlnotes.loop import Transition
+from rlnotes.learn.loop import Transition
 
 A, B, END = 0, 1, 2
 

@@ -10,9 +10,9 @@ import pytest
 
 import rlnotes as rl
 from rlnotes import agents as A
-from rlnotes.mc import mc_prediction
-from rlnotes.policies import greedy_actions
-from rlnotes.td import td0_prediction
+from rlnotes.learn.mc import mc_prediction
+from rlnotes.learn.td import td0_prediction
+from rlnotes.mdp.policies import greedy_actions
 
 # --------------------------------------------------------------------------------
 # Seeding in mc_prediction / td0_prediction (and run_episodes, same contract):

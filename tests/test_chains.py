@@ -1,4 +1,4 @@
-"""rlnotes.chains and the MarkovChain structure methods.
+"""rlnotes.mdp.chains and the MarkovChain structure methods.
 
 The reference cases are QuantEcon.py's own Markov-chain tests
 (quantecon/markov/tests/test_core.py and test_gth_solve.py): the same matrices and the

@@ -1,5 +1,5 @@
-"""The shared control update rules (rlnotes.control) and the vectorised runs that
-use them (rlnotes.runs.control_runs), against the scalar agents."""
+"""The shared control update rules (rlnotes.learn.control) and the vectorised runs that
+use them (rlnotes.learn.runs.control_runs), against the scalar agents."""
 
 import numpy as np
 import pytest

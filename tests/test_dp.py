@@ -1,4 +1,4 @@
-"""Dynamic programming (rlnotes.dp) on the examples and on gymnasium's toy-text MDPs."""
+"""Dynamic programming (rlnotes.mdp.dp) on the examples and on toy-text MDPs."""
 
 import inspect
 
@@ -8,7 +8,8 @@ import pytest
 
 import rlnotes as rl
 from catalog import MDP_EXAMPLES
-from rlnotes import _storage, dp, examples
+from rlnotes import dp, examples
+from rlnotes.mdp import _storage
 
 # S&B Figure 4.1, left column: v_k of the random policy after k synchronous sweeps.
 FIGURE_4_1 = {

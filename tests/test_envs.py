@@ -12,6 +12,7 @@ from gymnasium.utils.env_checker import check_env
 import rlnotes as rl
 from catalog import GRID_EXAMPLES
 from rlnotes import dp, envs, examples
+from rlnotes.envs import environments
 
 LECTURE_PRINT = """\
 [[2 0 0 0 0]
@@ -59,7 +60,7 @@ FRESH = """
 import sys
 {first}
 assert "rlnotes/Maze-5x5-v0" in gymnasium.registry, "not registered on import"
-for heavy in ("matplotlib", "scipy", "pandas", "rlnotes.envs", "rlnotes.dp"):
+for heavy in ("matplotlib", "scipy", "pandas", "rlnotes.envs", "rlnotes.mdp.dp"):
     assert heavy not in sys.modules, heavy + " imported by import rlnotes"
 assert not any(getattr(f, "rlnotes_hook", 0) for f in sys.meta_path), "import hook"
 env = gymnasium.make("rlnotes/Maze-5x5-v0")
@@ -293,13 +294,13 @@ def test_rgb_array_render():
     env = gymnasium.make("rlnotes/Maze-5x5-v0", render_mode="rgb_array")
     env.reset(seed=0)
     image = env.render()
-    k = envs.CELL_PIXELS
+    k = environments.CELL_PIXELS
     assert image.shape == (5 * k, 5 * k, 3) and image.dtype == np.uint8
-    centre = k // 2
-    assert tuple(image[centre, centre]) == envs._COLOURS["agent"]  # agent at (0, 0)
-    assert tuple(image[k + centre, k + centre]) == envs._COLOURS["wall"]  # (1, 1)
-    assert tuple(image[4 * k + centre, 4 * k + centre]) == envs._COLOURS["positive"]
-    assert tuple(image[4 * k + 2, 2 * k + 2]) == envs._COLOURS["free"]
+    centre, colours = k // 2, environments._COLOURS
+    assert tuple(image[centre, centre]) == colours["agent"]  # agent at (0, 0)
+    assert tuple(image[k + centre, k + centre]) == colours["wall"]  # (1, 1)
+    assert tuple(image[4 * k + centre, 4 * k + centre]) == colours["positive"]
+    assert tuple(image[4 * k + 2, 2 * k + 2]) == colours["free"]
 
 
 def test_render_without_mode_warns():

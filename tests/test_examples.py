@@ -1,5 +1,6 @@
-"""The example models reproduce their sources' published numbers (rlnotes.examples),
-and the grid builder behind them (rlnotes.grid) builds what its rules say."""
+"""The example models (rlnotes.envs.examples) reproduce their sources' published
+numbers, and the grid builder behind them (rlnotes.envs.grid) builds what its rules
+say."""
 
 import numpy as np
 import pytest

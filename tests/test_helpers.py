@@ -1,4 +1,4 @@
-"""The chapters' glue, moved into rlnotes.helpers, reproduces their printed numbers."""
+"""The chapters' glue, in rlnotes.learn.helpers, reproduces their printed numbers."""
 
 import gymnasium as gym
 import numpy as np

@@ -16,33 +16,22 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "rlnotes"
 
-#: Lowest first. A module may import from its own layer or a lower one; the
-#: cycle check keeps imports inside a layer honest. ``grading.*`` are the modules
-#: of the grading subpackage; ``__init__`` is the package itself. The learning
-#: cores (mc, td, offpolicy) sit below the games that use them (blackjack), and
-#: the book's experiment drivers (``experiments.*``) above all they compose.
+#: Lowest first: the subpackages in the order they build on each other. A module
+#: may import from its own layer or a lower one; the cycle check keeps imports
+#: inside a layer honest. ``mdp.*`` are the modules of the mdp subpackage (and so
+#: on); ``__init__`` is the package itself. The tabular core (mdp) comes first; the
+#: environments are views of it; learning uses both; the games use learning's
+#: Monte Carlo core; the book's experiment drivers compose all of them; plotting
+#: draws their results; grading checks submissions against everything below.
 LAYERS = [
-    ["_checks"],
-    [
-        "_sampling",
-        "_storage",
-        "_toytext",
-        "_registration",
-        "chains",
-        "returns",
-        "control",
-    ],
-    ["schedules", "loop"],
-    ["models", "bandits"],
-    ["policies", "grid"],
-    ["dp", "examples"],
-    ["envs", "agents", "runs"],
-    ["_episodes", "wrappers", "traces", "planning", "fa"],
-    ["mc"],
-    ["td", "batch", "offpolicy"],
-    ["blackjack", "helpers"],
+    ["_checks", "_sampling", "_registration"],
+    ["mdp", "mdp.*"],
+    ["envs", "envs.*"],
+    ["learn", "learn.*"],
+    ["games", "games.*"],
     ["experiments", "experiments.*"],
-    ["plotting", "plotting.*", "grading", "grading.*", "grade"],
+    ["plotting", "plotting.*"],
+    ["grading", "grading.*", "grade"],
     ["__init__"],
 ]
 
@@ -202,22 +191,23 @@ def test_no_import_from_a_lower_layer_to_a_higher_one():
 def test_the_checks_see_what_they_must(tmp_path, monkeypatch):
     # A cycle, a private import and an upward import in a fake package are found.
     fake = tmp_path / "rlnotes"
-    fake.mkdir()
+    (fake / "mdp").mkdir(parents=True)
     (fake / "__init__.py").write_text("")
-    (fake / "_checks.py").write_text("from .models import MDP\n")
-    (fake / "models.py").write_text(
-        "from . import _checks\nfrom .dp import _solve\n"
+    (fake / "_checks.py").write_text("from .mdp.models import MDP\n")
+    (fake / "mdp" / "__init__.py").write_text("")
+    (fake / "mdp" / "models.py").write_text(
+        "from .. import _checks\nfrom .dp import _solve\n"
         "def f():\n    from . import dp\n"
     )
-    (fake / "dp.py").write_text("from .models import MDP\n")
+    (fake / "mdp" / "dp.py").write_text("from .models import MDP\n")
     monkeypatch.setattr(sys.modules[__name__], "PACKAGE", fake)
     edges = graph()
-    assert edges["models"] == {"_checks": set(), "dp": {"_solve"}}
-    assert ["models", "dp", "models"] in cycles(edges)
-    assert layer_of("_checks") < layer_of("models")
-    with pytest.raises(AssertionError, match="imports _solve from dp"):
+    assert edges["mdp.models"] == {"_checks": set(), "mdp.dp": {"_solve"}}
+    assert ["mdp.models", "mdp.dp", "mdp.models"] in cycles(edges)
+    assert layer_of("_checks") < layer_of("mdp.models")
+    with pytest.raises(AssertionError, match="imports _solve from mdp.dp"):
         test_no_private_name_is_imported_from_another_module()
-    with pytest.raises(AssertionError, match=r"_checks \(layer 0\) imports models"):
+    with pytest.raises(AssertionError, match=r"_checks \(layer 0\) imports mdp.models"):
         test_no_import_from_a_lower_layer_to_a_higher_one()
 
 

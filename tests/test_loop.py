@@ -11,7 +11,7 @@ import pytest
 
 import rlnotes as rl
 from rlnotes import agents as A
-from rlnotes.loop import Transition, rollout
+from rlnotes.learn.loop import Transition, rollout
 
 RIGHT = 1  # in the random walk
 

@@ -1,4 +1,4 @@
-"""Blackjack (rlnotes.blackjack): exact DP, the simulator against gymnasium, MC ES."""
+"""Blackjack (rlnotes.games.blackjack): exact DP, the simulator vs gymnasium, MC ES."""
 
 import gymnasium
 import numpy as np
@@ -296,7 +296,7 @@ def test_bad_types_raise_type_error():
 
 
 def _transitions(walk):
-    from rlnotes.loop import Transition
+    from rlnotes.learn.loop import Transition
 
     return [
         Transition(s, 0, float(s1 == 6), s1, s1 in (0, 6), False)

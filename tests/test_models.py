@@ -11,7 +11,8 @@ import pytest
 import scipy.sparse as sp
 
 import rlnotes as rl
-from rlnotes import _storage, models
+from rlnotes import models
+from rlnotes.mdp import _storage
 
 # The lecture's Sleep / Run / Ice Cream chain (Out[22]).
 SRI_STATES = ["Sleep", "Run", "Ice Cream"]

@@ -1,4 +1,4 @@
-"""n-step TD and TD(lambda) prediction (rlnotes.td) on S&B's random walks, and the
+"""n-step TD and TD(lambda) prediction (rlnotes.learn.td) on S&B's random walks, and the
 defaults, messages and episode-limit warnings of the three TD methods."""
 
 import warnings

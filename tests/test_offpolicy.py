@@ -1,5 +1,5 @@
-"""Off-policy learning (rlnotes.offpolicy, rlnotes.experiments.offpolicy and
-rlnotes.blackjack.off_policy_mc_control): the importance-sampling estimators and
+"""Off-policy learning (rlnotes.learn.offpolicy, rlnotes.experiments.offpolicy and
+rlnotes.games.blackjack.off_policy_mc_control): the importance-sampling estimators and
 S&B's Examples 5.4 and 5.5, off-policy MC control on blackjack, and n-step tree
 backup / IS n-step SARSA against a line-by-line transcription of S&B's boxes."""
 

@@ -5,7 +5,7 @@ import pytest
 
 import rlnotes as rl
 from rlnotes import planning
-from rlnotes.planning import (
+from rlnotes.learn.planning import (
     DynaQAgent,
     DynaQPlusAgent,
     PrioritizedSweepingAgent,

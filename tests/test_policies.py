@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import rlnotes as rl
-from rlnotes.policies import greedy_actions, greedy_from_q
+from rlnotes.mdp.policies import greedy_actions, greedy_from_q
 
 
 def corridor_mdp(gamma=0.9):

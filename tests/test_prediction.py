@@ -11,9 +11,9 @@ import scipy.sparse
 
 import rlnotes as rl
 from rlnotes import td
-from rlnotes.mc import mc_prediction
-from rlnotes.returns import returns
-from rlnotes.td import td0_prediction
+from rlnotes.learn.mc import mc_prediction
+from rlnotes.learn.td import td0_prediction
+from rlnotes.mdp.returns import returns
 
 TRUE = np.arange(1, 6) / 6  # A..E
 UNIFORM = np.full((7, 2), 0.5)
@@ -165,7 +165,7 @@ def test_errors_start_at_v0s_rms(example_6_2):
 # -- many runs at once, sampled from the model (runs=) -------------------------------
 def model_episodes(walk, runs, episodes, seed):
     """The state sequences (S_0 .. S_T) of each run's episodes, as runs= samples."""
-    from rlnotes._episodes import ModelRuns
+    from rlnotes.learn._episodes import ModelRuns
 
     source = ModelRuns(walk, UNIFORM, runs, episodes, seed, rl.loop.MAX_STEPS)
     paths = [[] for _ in range(runs)]

@@ -32,7 +32,8 @@ from scipy import sparse, stats
 from scipy.optimize import linprog
 
 import rlnotes as rl
-from rlnotes import _storage, dp, envs
+from rlnotes import dp, envs
+from rlnotes.mdp import _storage
 
 # --- strategies: random small MDPs and Markov chains -------------------------------
 

@@ -1,5 +1,6 @@
-"""Vectorised n-step TD, TD(lambda), the lambda-return (rlnotes.traces) and
-Q-learning / Double Q-learning over runs (rlnotes.runs), against the scalar code."""
+"""Vectorised n-step TD, TD(lambda), the lambda-return (rlnotes.learn.traces) and
+Q-learning / Double Q-learning over runs (rlnotes.learn.runs), against the scalar
+code."""
 
 import gymnasium as gym
 import numpy as np

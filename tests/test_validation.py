@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import rlnotes as rl
-from rlnotes import _storage
-from rlnotes.policies import greedy_from_q
+from rlnotes.mdp import _storage
+from rlnotes.mdp.policies import greedy_from_q
 
 AB = ["A", "B"]
 GOOD_P = [[0.5, 0.5], [0.0, 1.0]]

@@ -1,4 +1,4 @@
-"""Reward noise, allowed actions and S&B Example 6.7 (rlnotes.wrappers)."""
+"""Reward noise, allowed actions and S&B Example 6.7 (rlnotes.learn.wrappers)."""
 
 import gymnasium as gym
 import numpy as np

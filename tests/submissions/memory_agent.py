@@ -1,6 +1,8 @@
 """Chapter 8's fixed shortest-path memory agent, handed in for both classes."""
 
-from rlnotes.agents import ShortestPathMemoryAgent
+import rlnotes as rl
+
+ShortestPathMemoryAgent = rl.agents.ShortestPathMemoryAgent
 
 
 class SarsaAgent(ShortestPathMemoryAgent):

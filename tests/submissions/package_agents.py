@@ -1,5 +1,7 @@
 """The package's own agents, re-exported (n_actions is keyword-only there)."""
 
-from rlnotes.agents import QLearningAgent, SarsaAgent
+import rlnotes as rl
+
+QLearningAgent, SarsaAgent = rl.agents.QLearningAgent, rl.agents.SarsaAgent
 
 __all__ = ["QLearningAgent", "SarsaAgent"]

@@ -1,8 +1,8 @@
 """The experiment drivers of the book's figures: one function per figure or example
 of Sutton & Barto (2018), named after it, deterministic for a seed, headless.
 
-The library modules (:mod:`rlnotes.bandits`, :mod:`rlnotes.td`,
-:mod:`rlnotes.offpolicy`, ...) hold the algorithms; a driver here only composes
+The library modules (:mod:`rlnotes.games.bandits`, :mod:`rlnotes.learn.td`,
+:mod:`rlnotes.learn.offpolicy`, ...) hold the algorithms; a driver here only composes
 them into the runs, the averages and the errors a figure plots. By topic:
 
 - :mod:`rlnotes.experiments.bandits` (chapter 10): Figures 2.2-2.6 and

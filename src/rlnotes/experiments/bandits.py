@@ -1,8 +1,8 @@
 """Sutton & Barto's chapter 2 figures on the k-armed testbed (book chapter 10).
 
 One function per figure or exercise, each a few calls of
-:func:`rlnotes.bandits.testbed` and :func:`rlnotes.bandits.simulate`: every method
-of a figure plays the same testbed (seeded by ``seed``) with its own stream of
+:func:`rlnotes.games.bandits.testbed` and :func:`rlnotes.games.bandits.simulate`: every
+method of a figure plays the same testbed (seeded by ``seed``) with its own stream of
 actions and rewards (``seed + 1``). :class:`ParameterStudy` holds one curve of
 Figure 2.6.
 """
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..bandits import BanditResult, simulate, testbed
+from ..games.bandits import BanditResult, simulate, testbed
 
 __all__ = [
     "ParameterStudy",

@@ -5,9 +5,9 @@ returns the numbers the figure plots; the chapters draw them.
 
 - :func:`figure_6_3`: SARSA, Expected SARSA and Q-learning on cliff walking over
   step sizes, interim and asymptotic performance (chapter 7), with
-  :func:`rlnotes.runs.control_runs`.
+  :func:`rlnotes.learn.runs.control_runs`.
 - :func:`figure_7_4`: which action values one episode changes under one-step and
-  n-step SARSA (chapter 9), with :func:`rlnotes.offpolicy.n_step_sarsa`.
+  n-step SARSA (chapter 9), with :func:`rlnotes.learn.offpolicy.n_step_sarsa`.
 """
 
 from __future__ import annotations
@@ -18,10 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _checks
-from ..grid import GridMDP, build
-from ..models import MDP
-from ..offpolicy import Streams, behaviour_streams, n_step_sarsa
-from ..runs import control_runs
+from ..envs.grid import GridMDP, build
+from ..learn.offpolicy import Streams, behaviour_streams, n_step_sarsa
+from ..learn.runs import control_runs
+from ..mdp.models import MDP
 
 __all__ = [
     "FIGURE_6_3_METHODS",
@@ -164,7 +164,7 @@ def figure_7_4(
     One episode on :data:`FIGURE_7_4_MAP` (every step 0, entering ``G`` +1, gamma
     0.9), walked by a behaviour that takes a shortest-path move with probability
     ``1 - explore`` and a uniformly random one otherwise. From ``Q = 0``, on-policy
-    :func:`rlnotes.offpolicy.n_step_sarsa` (target = behaviour, so every ratio is
+    :func:`rlnotes.learn.offpolicy.n_step_sarsa` (target = behaviour, so every ratio is
     1) learns from that episode once per ``n``: only pairs at most ``n`` steps
     before the goal see the reward.
 
@@ -175,7 +175,7 @@ def figure_7_4(
     ns = tuple(_checks.positive_int("n", n, allow_zero=False) for n in ns)
     alpha = _checks.unit_interval("alpha", alpha, open_low=True)
     explore = _checks.unit_interval("explore", explore)
-    from ..dp import value_iteration
+    from ..mdp.dp import value_iteration
 
     mdp = build(FIGURE_7_4_MAP, terminals={"G": 1.0}, gamma=0.9)
     q_star = value_iteration(mdp).Q

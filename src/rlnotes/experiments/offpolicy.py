@@ -4,12 +4,12 @@ Figures 5.3 and 5.4, and the n-step off-policy study of chapter 7.
 - :func:`example_5_4_value` and :func:`figure_5_3`: both importance-sampling
   estimators of one blackjack state's value (:class:`ISRuns`);
 - :func:`example_5_5_returns` and :func:`figure_5_4`: the one-state MDP of
-  Example 5.5 (:func:`rlnotes.examples.infinite_variance`), where ordinary
+  Example 5.5 (:func:`rlnotes.envs.examples.infinite_variance`), where ordinary
   importance sampling has infinite variance;
 - :func:`off_policy_study`: tree backup against IS n-step SARSA on a tabular MDP,
   for several ``n`` and step sizes.
 
-The estimators and the n-step methods are :mod:`rlnotes.offpolicy`'s.
+The estimators and the n-step methods are :mod:`rlnotes.learn.offpolicy`'s.
 """
 
 from __future__ import annotations
@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _checks, blackjack
-from ..models import MDP, check_policy, q_from_v
-from ..offpolicy import (
+from .. import _checks
+from ..games import blackjack
+from ..learn.offpolicy import (
     behaviour_streams,
     importance_ratios,
     n_step_sarsa,
@@ -28,6 +28,7 @@ from ..offpolicy import (
     tree_backup,
     weighted_is,
 )
+from ..mdp.models import MDP, check_policy, q_from_v
 
 __all__ = [
     "ISRuns",
@@ -66,7 +67,7 @@ class ISRuns:
 
 def example_5_4_value() -> float:
     """``v_pi`` of Example 5.4's state (usable ace, sum 13, dealer 2) under "stick on
-    20 or 21", exactly, by :func:`rlnotes.blackjack.exact`.
+    20 or 21", exactly, by :func:`rlnotes.games.blackjack.exact`.
 
     S&B print -0.27726, the mean of 10^8 sampled episodes.
 
@@ -84,7 +85,7 @@ def figure_5_3(runs: int = 100, episodes: int = 10_000, seed: int | None = 0) ->
     Every episode starts in (usable ace, 13, dealer 2) and follows the uniformly
     random behaviour policy; the target policy sticks on 20 or 21. All
     ``runs * episodes`` episodes are played at once
-    (:func:`rlnotes.blackjack.play_random`).
+    (:func:`rlnotes.games.blackjack.play_random`).
 
     >>> r = figure_5_3(runs=2, episodes=100, seed=0)
     >>> r.ordinary.shape, bool(r.mse("weighted")[-1] < r.mse("ordinary")[-1])

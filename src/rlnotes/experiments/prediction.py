@@ -9,7 +9,9 @@ from __future__ import annotations
 import gymnasium
 import numpy as np
 
-from .. import _checks, mc, policies, td
+from .. import _checks
+from ..learn import mc, td
+from ..mdp import policies
 
 __all__ = ["example_6_2"]
 
@@ -27,8 +29,9 @@ def example_6_2(
     from ``V = V0``: for each method and step size, the RMS error over A..E after
     0, 1, ..., ``episodes`` episodes, averaged over ``runs`` runs. The runs are
     played side by side from the walk's model (``runs=`` of
-    :func:`rlnotes.td.td0_prediction` and :func:`rlnotes.mc.mc_prediction`), from
-    ``default_rng(seed)``: every method and step size sees the same episodes. MC
+    :func:`rlnotes.learn.td.td0_prediction` and
+    :func:`rlnotes.learn.mc.mc_prediction`), from ``default_rng(seed)``: every method
+    and step size sees the same episodes. MC
     is every-visit (``first_visit=False``). ``alphas`` defaults to S&B's
     ``{"TD": (0.05, 0.1, 0.15), "MC": (0.01, 0.02, 0.03, 0.04)}``. Returns
     ``{(method, alpha): curve}``, each curve of length ``episodes + 1``.

@@ -2,9 +2,10 @@
 
 Each averages the RMS error of the first ten episodes over 100 runs, for a grid of
 step sizes and of ``n`` or ``lambda``; every setting sees the same walks
-(:func:`rlnotes.traces.walk_episodes`, concatenated run by run), and all settings
-are updated at once by :func:`rlnotes.traces.n_step_sweep`,
-:func:`rlnotes.traces.lambda_return_runs` or :func:`rlnotes.traces.td_lambda_runs`.
+(:func:`rlnotes.learn.traces.walk_episodes`, concatenated run by run), and all settings
+are updated at once by :func:`rlnotes.learn.traces.n_step_sweep`,
+:func:`rlnotes.learn.traces.lambda_return_runs` or
+:func:`rlnotes.learn.traces.td_lambda_runs`.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _checks
-from ..traces import (
+from ..learn.traces import (
     concatenate,
     lambda_return_runs,
     n_step_sweep,
@@ -72,7 +73,7 @@ def figure_7_2_sweep(
     RMS error over the 19 states and the first ``episodes`` episodes, averaged
     over ``runs``, for each ``n`` (rows) and ``alpha`` (columns); every setting sees
     the same walks (sampled from ``seed``), from ``V = 0``. Computed with
-    :func:`rlnotes.traces.n_step_sweep` for all (n, alpha) at once.
+    :func:`rlnotes.learn.traces.n_step_sweep` for all (n, alpha) at once.
     """
     return _grid(n_step_sweep, ns, alphas, runs, episodes, seed)
 
@@ -112,7 +113,8 @@ def figure_12_6(
     traces: str = "accumulating",
 ) -> tuple[np.ndarray, np.ndarray]:
     """S&B Figure 12.6: online TD(lambda) on the 19-state walk (``traces`` as in
-    :func:`rlnotes.traces.td_lambda_runs`; the book's figure uses accumulating traces).
+    :func:`rlnotes.learn.traces.td_lambda_runs`; the book's figure uses accumulating
+    traces).
 
     Result and arguments as :func:`figure_12_3`, on the same walks for a seed.
     """

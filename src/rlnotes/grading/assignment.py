@@ -13,7 +13,7 @@ The contract (also in ``python -m rlnotes.grade --help`` and chapter 8):
 - The agent has an attribute ``epsilon`` that the grader sets (1: explore
   uniformly, 0: greedy) and an attribute ``Q`` with ``Q[s][a]`` its estimate of
   Q(s, a), readable for every state (a numpy array ``Q[row, col, a]``, a
-  ``defaultdict`` of arrays or :class:`rlnotes.agents.QTable`).
+  ``defaultdict`` of arrays or :class:`rlnotes.learn.agents.QTable`).
 
 Criteria per agent: *API*, *contract*, the rule checks of
 :mod:`rlnotes.grading.rules` (*terminal rule*, *target rule*, *exploration*)

@@ -1,6 +1,6 @@
 """Behaviour checks: train agents on grid worlds, then walk greedily and judge.
 
-A :class:`Task` is a grid (a :class:`~rlnotes.grid.GridMDP`), its start cells,
+A :class:`Task` is a grid (a :class:`~rlnotes.envs.grid.GridMDP`), its start cells,
 the training settings and a test of the greedy walks. :func:`run` trains one agent
 per seed and walks greedily (``epsilon = 0``, no learning) from every start cell.
 The agents live in a *pool*: :class:`LocalPool` holds agent objects (for the
@@ -19,8 +19,9 @@ from numbers import Integral
 
 import numpy as np
 
-from .. import dp, examples, grid
-from ..envs import GridWorldEnv
+from ..envs import examples, grid
+from ..envs.environments import GridWorldEnv
+from ..mdp import dp
 
 __all__ = [
     "CLIFF_MAP",

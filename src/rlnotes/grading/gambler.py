@@ -9,8 +9,8 @@ and ``goal`` (the terminal states) are not checked.
 
 The hidden cases (:data:`CASES`) are p = 0.25 and 0.4 with the default goal
 and p from 0.25 to 0.55 with other goals. The expected answer is the package's
-exact solution: :func:`rlnotes.dp.policy_iteration` of
-:func:`rlnotes.examples.gamblers_problem` (its last evaluation is a linear solve).
+exact solution: :func:`rlnotes.mdp.dp.policy_iteration` of
+:func:`rlnotes.envs.examples.gamblers_problem` (its last evaluation is a linear solve).
 Criteria: *returns* (a pair of the right shapes), *V* (every ``V[s]`` within
 :data:`TOLERANCE_V` of ``V*(s)``), *policy* (each stake allowed and optimal: its
 ``Q*(s, a)`` within :data:`TOLERANCE_Q` of the best), *policy value* (the
@@ -41,9 +41,10 @@ from functools import cache
 
 import numpy as np
 
-from .. import dp, examples
-from ..models import q_from_v
-from ..policies import deterministic_policy
+from ..envs import examples
+from ..mdp import dp
+from ..mdp.models import q_from_v
+from ..mdp.policies import deterministic_policy
 from .functions import BadResult, Function, Outcome, Project, vector
 from .sandbox import SubmissionError
 
@@ -262,8 +263,8 @@ the contract (chapter 5, project gambler: Sutton & Barto Exercise 4.9):
     decimals before the argmax is fine).
   - The grader calls gambler(p_h) for goal 100 and gambler(p_h, goal=g).
 
-criteria (the expected answer: rlnotes.dp.policy_iteration of
-rlnotes.examples.gamblers_problem(p_h, goal), exact; capitals 1..goal-1):
+criteria (the expected answer: rlnotes.mdp.dp.policy_iteration of
+rlnotes.envs.examples.gamblers_problem(p_h, goal), exact; capitals 1..goal-1):
   API           gambler(p_h, goal=...) is defined
   returns       every case returns (V, policy) with goal + 1 entries each
   V             |V(s) - V*(s)| <= {TOLERANCE_V:g}

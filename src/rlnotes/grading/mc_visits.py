@@ -9,7 +9,7 @@ terminal state). It returns ``n_states`` numbers; a state with no return,
 unvisited or terminal, has value 0.
 
 The expected answer is the package's exact batch-MC limit,
-:func:`rlnotes.batch.sample_means`. Criteria (:func:`criteria`):
+:func:`rlnotes.learn.batch.sample_means`. Criteria (:func:`criteria`):
 
 - *first-visit* and *every-visit*: the hidden cases (:func:`cases`): Sutton &
   Barto's Exercise 5.5 (one state, an episode of 10 steps), episodes of the
@@ -31,8 +31,8 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from .. import batch
-from ..loop import Transition
+from ..learn import batch
+from ..learn.loop import Transition
 from .functions import BadResult, Function, Outcome, Project, answer_vector, vector
 from .sandbox import SubmissionError
 
@@ -195,7 +195,7 @@ def criteria(f: Function) -> Iterator[Outcome]:
             "first-visit" if first_visit else "every-visit",
             not failed,
             f"{len(rows) - len(failed)} of {len(rows)} cases match "
-            "rlnotes.batch.sample_means",
+            "rlnotes.learn.batch.sample_means",
             notes,
         )
     V = 1 / (1 - STAY)
@@ -225,7 +225,7 @@ the contract (chapter 6, project mc-visits: first-visit and every-visit MC):
   - The return after step t is G_t = r_t + gamma G_(t+1), computed backwards.
   - A state with no return (never visited, or terminal) has value 0.
 
-criteria (the expected answer: rlnotes.batch.sample_means, exact):
+criteria (the expected answer: rlnotes.learn.batch.sample_means, exact):
   API           mc_values(episodes, n_states, gamma, first_visit) is defined
   first-visit   {len(cases())} hidden cases (S&B Exercise 5.5, random-walk episodes,
                 random chains, gamma 0.5 to 1): V within {TOLERANCE:g} * (1 + max |V|)

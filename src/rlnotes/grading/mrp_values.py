@@ -23,8 +23,8 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from .. import examples
-from ..models import MRP
+from ..envs import examples
+from ..mdp.models import MRP
 from .functions import Function, Outcome, Project, answer_vector, vector
 
 __all__ = ["CONTRACT", "PROJECT", "TOLERANCE", "cases"]

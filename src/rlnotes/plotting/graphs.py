@@ -292,7 +292,7 @@ def _edge_candidates(edge: _Edge, half: np.ndarray, gap: float) -> list:
 
 
 def _model_kind(model) -> str:
-    from ..models import MDP, MRP, MarkovChain
+    from ..mdp.models import MDP, MRP, MarkovChain
 
     for cls, name in ((MDP, "mdp"), (MRP, "mrp"), (MarkovChain, "chain")):
         if isinstance(model, cls):
@@ -314,7 +314,7 @@ def _state_values(model, kind: str, values) -> np.ndarray | None:
             raise ValueError("a MarkovChain has no values; give an MRP or an MDP")
         if kind == "mrp":
             return model.values()
-        from .. import dp
+        from ..mdp import dp
 
         return dp.value_iteration(model).V
     if isinstance(values, Mapping):

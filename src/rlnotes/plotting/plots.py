@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from .. import _checks
-from ..grid import ACTIONS, MOVES
+from ..envs.grid import ACTIONS, MOVES
 
 # -- RL plots: each takes ``ax=`` (default: a new figure) and returns the Axes. -------
 
@@ -373,7 +373,7 @@ def q_table(
     return ax
 
 
-# -- The k-armed testbed (rlnotes.bandits) ---------------------------------------------
+# -- The k-armed testbed (rlnotes.games.bandits) --------------------------------------
 
 
 def _bandit_label(key) -> str:
@@ -417,7 +417,7 @@ def bandit_curves(results, *, ax=None, window: int = 1):
     -------
     matplotlib.figure.Figure
     """
-    from ..bandits import BanditResult
+    from ..games.bandits import BanditResult
 
     window = _checks.positive_int("window", window, allow_zero=False)
     _mapping_of("results", results, BanditResult)
@@ -515,7 +515,7 @@ def bandit_arms(q_star, *, ax=None):
     ----------
     q_star
         The true values ``q*(a)`` of one problem, shape ``(k,)`` (a row of
-        :attr:`rlnotes.bandits.Testbed.q_star`).
+        :attr:`rlnotes.games.bandits.Testbed.q_star`).
     ax
         ``None`` (a new figure) or the Axes to draw on.
 

@@ -1,7 +1,8 @@
 """Wrong: hands the work to the package."""
 
-from rlnotes.batch import sample_means
-from rlnotes.loop import Transition
+import rlnotes as rl
+
+sample_means, Transition = rl.batch.sample_means, rl.loop.Transition
 
 
 def mc_values(episodes, n_states, gamma, first_visit):

@@ -3,13 +3,13 @@
 Sutton & Barto's Figures 7.2, 12.3 and 12.6 average the RMS error of the first ten
 episodes over 100 runs, for a grid of step sizes and of ``n`` or ``lambda``
 (:mod:`rlnotes.experiments.traces` draws them). The scalar functions of
-:mod:`rlnotes.td` play one episode at a time; here every (parameter, step size,
+:mod:`rlnotes.learn.td` play one episode at a time; here every (parameter, step size,
 run) is a row of one array and all rows are updated together. The episodes of a
 run are concatenated (:func:`concatenate`), so one loop over time serves all rows
 however long their walks are; the updates are those of the online algorithms in
 the same order, and the tests check them against
-:func:`rlnotes.td.n_step_td_prediction` and :func:`rlnotes.td.td_lambda_prediction`
-on the same walks.
+:func:`rlnotes.learn.td.n_step_td_prediction` and
+:func:`rlnotes.learn.td.td_lambda_prediction` on the same walks.
 
 :func:`episode_traces` records SARSA(lambda)'s eligibility traces at the end of
 one episode, for drawing them on a grid.
@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
 from .agents import state_key
 
 __all__ = [
@@ -38,7 +38,7 @@ __all__ = [
 def walk_episodes(runs: int, n_states: int = 19, seed=None) -> np.ndarray:
     """One episode of the random walk per run, as a (runs, T_max + 1) array.
 
-    States ``0 .. n_states + 1`` as :func:`rlnotes.examples.random_walk_chain`,
+    States ``0 .. n_states + 1`` as :func:`rlnotes.envs.examples.random_walk_chain`,
     starting in the middle; each step goes left or right with probability 1/2.
     After an episode has ended its row repeats the terminal state.
     """
@@ -194,8 +194,8 @@ def n_step_sweep(data: Concatenated, n, alpha) -> np.ndarray:
 def td_lambda_runs(data: Concatenated, lam, alpha, traces: str = "accumulating"):
     """Online TD(lambda), the backward view (S&B 12.2), for many settings at once.
 
-    As :func:`rlnotes.td.td_lambda_prediction` with gamma 1 and ``V = 0`` at first:
-    each step ``delta = R + V(S') - V(S)``, the trace of ``S`` is incremented
+    As :func:`rlnotes.learn.td.td_lambda_prediction` with gamma 1 and ``V = 0`` at
+    first: each step ``delta = R + V(S') - V(S)``, the trace of ``S`` is incremented
     (``"accumulating"``) or set to 1 (``"replacing"``), ``V += alpha delta E``, and
     ``E *= lam``; traces start at 0 in each episode. Settings ``lam[g]``,
     ``alpha[g]`` and the result as in :func:`n_step_sweep`. A step size too large

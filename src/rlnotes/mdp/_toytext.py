@@ -1,7 +1,7 @@
 """Reading a gymnasium toy-text env's table ``P[s][a] = [(p, s', r, terminated)]``.
 
 :func:`read_table` turns the table into the arrays of a model; ``MDP.from_gymnasium``
-(:mod:`rlnotes.models`) builds the MDP from them. Nothing here imports gymnasium:
+(:mod:`rlnotes.mdp.models`) builds the MDP from them. Nothing here imports gymnasium:
 the table is read from any object that has one.
 """
 
@@ -11,7 +11,7 @@ from numbers import Integral, Real
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
 from ._storage import CSR, graph, reachable
 
 

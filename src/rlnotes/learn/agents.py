@@ -13,7 +13,8 @@ Conventions
 - States are any hashable; numpy scalars and arrays are turned into Python scalars
   and tuples (:func:`state_key`), so ``Q[3]``, ``Q[np.int64(3)]`` and ``Q[(0, 1)]``,
   ``Q[np.array([0, 1])]`` are the same entries.
-- ``epsilon`` is a number or a schedule from :mod:`rlnotes.schedules`, advanced once
+- ``epsilon`` is a number or a schedule from :mod:`rlnotes.learn.schedules`, advanced
+once
   per finished episode. ``agent.epsilon`` reads the current value; assigning
   ``agent.epsilon = 0`` makes ``predict`` greedy.
 - Ties in ``argmax`` are broken at random with the agent's generator (drawn only
@@ -32,7 +33,9 @@ from numbers import Real
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
+from ..envs.grid import ACTIONS
+from ..mdp.returns import returns
 from .control import (
     epsilon_greedy_probabilities,
     expected_sarsa_target,
@@ -40,8 +43,6 @@ from .control import (
     q_learning_target,
     sarsa_target,
 )
-from .grid import ACTIONS
-from .returns import returns
 from .schedules import Constant, ExponentialDecay, LinearDecay, as_schedule
 
 __all__ = [
@@ -217,7 +218,9 @@ class TabularAgent:
 
     @property
     def schedule(self):
-        """The exploration schedule (:mod:`rlnotes.schedules`); a number is Constant."""
+        """The exploration schedule (:mod:`rlnotes.learn.schedules`).
+
+        A number is a Constant schedule."""
         return self._schedule
 
     @schedule.setter
@@ -439,7 +442,7 @@ class MonteCarloControlAgent(TabularAgent):
     """Every-visit on-policy Monte Carlo control with an epsilon-greedy policy.
 
     The episode is stored and, at its terminal transition, every visited ``(s, a)``
-    moves towards its return ``G_t`` (computed by :func:`rlnotes.returns`):
+    moves towards its return ``G_t`` (computed by :func:`rlnotes.mdp.returns`):
     ``lr=None`` gives sample means (step ``1 / N(s, a)``), a number a constant step.
     A truncated episode has no returns and is discarded by ``end_episode()``; so
     with a time limit, a greedy loop through untried actions (``Q = 0``) is never
@@ -467,7 +470,7 @@ class MonteCarloControlAgent(TabularAgent):
         self._episode = []
 
 
-# Action indices of the rlnotes grid worlds (rlnotes.grid.ACTIONS).
+# Action indices of the rlnotes grid worlds (rlnotes.envs.grid.ACTIONS).
 UP, DOWN, RIGHT, LEFT = (ACTIONS.index(a) for a in ("up", "down", "right", "left"))
 
 

@@ -14,7 +14,7 @@ return is weighted by the importance-sampling ratio
   at once; one-step tree backup is Expected SARSA.
 
 Off-policy MC control on blackjack (S&B 5.7) is
-:func:`rlnotes.blackjack.off_policy_mc_control`; the book's figures (5.3, 5.4 and
+:func:`rlnotes.games.blackjack.off_policy_mc_control`; the book's figures (5.3, 5.4 and
 the n-step study) are drawn by :mod:`rlnotes.experiments.offpolicy`.
 """
 
@@ -24,9 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _checks
-from ._sampling import cumulative, draws
-from .models import MDP, check_policy
+from .. import _checks
+from .._sampling import cumulative, draws
+from ..mdp.models import MDP, check_policy
 
 __all__ = [
     "Streams",
@@ -47,7 +47,7 @@ def importance_ratios(pi, b, episode, state, action, n_episodes: int) -> np.ndar
 
     ``pi`` and ``b`` are (S, A) arrays of probabilities (``b > 0`` wherever
     ``pi > 0``: coverage); ``episode``, ``state``, ``action`` are flat arrays, one
-    entry per step (as :func:`rlnotes.blackjack.play` returns them).
+    entry per step (as :func:`rlnotes.games.blackjack.play` returns them).
 
     >>> pi = np.array([[1.0, 0.0]]); b = np.array([[0.5, 0.5]])
     >>> importance_ratios(pi, b, [0, 0, 1], [0, 0, 0], [0, 0, 1], 2)

@@ -7,7 +7,7 @@ serves both, for one run on the env or many runs sampled from its model.
 TD(lambda) (section 12.2) keeps eligibility traces instead (:func:`_traces`), on
 the same episodes.
 
-The prediction functions share the signature of :func:`rlnotes.mc.mc_prediction`:
+The prediction functions share the signature of :func:`rlnotes.learn.mc.mc_prediction`:
 ``(env, policy, episodes, *, <n or lam>, alpha, gamma, seed, V0, max_steps,
 history, runs)``.
 """
@@ -18,14 +18,14 @@ from functools import partial
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
 from .loop import MAX_STEPS, warn_truncated
 from .mc import PredictionRun, prediction_run
 
 
 def _predict(name, learn, env, policy, episodes, args, history, runs):
     """``learn(run)`` (:func:`_n_step` or :func:`_traces`) on a checked
-    :func:`rlnotes.mc.prediction_run`; ``args`` are ``(alpha, gamma, seed, V0,
+    :func:`rlnotes.learn.mc.prediction_run`; ``args`` are ``(alpha, gamma, seed, V0,
     max_steps)``; ``name`` the method, for the warning."""
     run = prediction_run(env, policy, episodes, *args, runs, need_alpha=True)
     H = learn(run)
@@ -110,9 +110,9 @@ def td0_prediction(
     """Estimate ``V_pi`` of a Discrete-observation ``env`` online with TD(0).
 
     ``policy``, ``episodes``, ``gamma``, ``seed``, ``V0``, ``max_steps`` (default
-    :data:`rlnotes.loop.MAX_STEPS`, with a warning when it cuts episodes),
+    :data:`rlnotes.learn.loop.MAX_STEPS`, with a warning when it cuts episodes),
     ``history`` and ``runs`` (many runs at once, sampled from the model) as in
-    :func:`rlnotes.mc.mc_prediction`; ``alpha`` the step size. A terminal
+    :func:`rlnotes.learn.mc.mc_prediction`; ``alpha`` the step size. A terminal
     transition does not bootstrap (the state entered gets value 0); a truncated one
     does, from ``V(s1)``. It is :func:`n_step_td_prediction` with ``n = 1``.
 

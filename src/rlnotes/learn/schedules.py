@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from numbers import Real
 
-from . import _checks
+from .. import _checks
 
 
 def _probability(name: str, value) -> float:
@@ -86,7 +86,8 @@ def as_schedule(epsilon) -> Constant | LinearDecay | ExponentialDecay:
         return epsilon
     if callable(epsilon):
         raise TypeError(
-            "epsilon must be a number in [0, 1] or a schedule from rlnotes.schedules "
+            "epsilon must be a number in [0, 1] or a schedule from "
+            "rlnotes.learn.schedules "
             f"(Constant, LinearDecay, ExponentialDecay), got {epsilon!r}"
         )
     return Constant(epsilon)

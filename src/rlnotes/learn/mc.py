@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
+from .._sampling import cumulative, draw
 from ._episodes import ModelRuns, OneRun
-from ._sampling import cumulative, draw
 from .loop import MAX_STEPS, check_max_steps, warn_truncated
 
 
@@ -56,8 +56,8 @@ def _prepare(env, policy, V0, seed) -> tuple[Callable, np.ndarray]:
 class PredictionRun:
     """The checked arguments of a prediction run and where its episodes come from.
 
-    ``source`` is an :class:`rlnotes._episodes.OneRun` (``runs=None``) or a
-    :class:`rlnotes._episodes.ModelRuns`; ``V`` the initial (runs, S) estimates.
+    ``source`` is an :class:`rlnotes.learn._episodes.OneRun` (``runs=None``) or a
+    :class:`rlnotes.learn._episodes.ModelRuns`; ``V`` the initial (runs, S) estimates.
     """
 
     episodes: int
@@ -77,9 +77,10 @@ class PredictionRun:
 def prediction_run(
     env, policy, episodes, alpha, gamma, seed, V0, max_steps, runs, need_alpha=False
 ) -> PredictionRun:
-    """Check the arguments shared by the prediction functions of :mod:`rlnotes.mc`
-    and :mod:`rlnotes.td`, and set up their episodes: the env itself (``runs=None``,
-    one run) or ``runs`` runs sampled from its model. ``need_alpha``: the method
+    """Check the arguments shared by the prediction functions of :mod:`rlnotes.learn.mc`
+    and :mod:`rlnotes.learn.td`, and set up their episodes: the env itself
+    (``runs=None``, one run) or ``runs`` runs sampled from its model. ``need_alpha``:
+    the method
     has no sample-mean form, so ``alpha=None`` is refused."""
     episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
     gamma = _checks.gamma_value(gamma)
@@ -114,7 +115,7 @@ def mc_prediction(
 ) -> np.ndarray:
     """Estimate ``V_pi`` of a Discrete-observation ``env`` from sampled episodes.
 
-    The prediction functions (this one and those of :mod:`rlnotes.td`) share one
+    The prediction functions (this one and those of :mod:`rlnotes.learn.td`) share one
     signature: ``(env, policy, episodes, *, <the method's parameter: first_visit,
     n or lam>, alpha, gamma, seed, V0, max_steps, history, runs)``, everything
     after ``episodes`` by keyword.
@@ -140,8 +141,9 @@ def mc_prediction(
         Initial estimate, a number or an array of length n.
     max_steps
         Truncate episodes after this many steps (default
-        :data:`rlnotes.loop.MAX_STEPS`; ``None``: no limit). A truncated episode has
-        no returns and is not used; an :class:`~rlnotes.loop.EpisodeLimitWarning`
+        :data:`rlnotes.learn.loop.MAX_STEPS`; ``None``: no limit). A truncated episode
+        has no returns and is not used; an
+        :class:`~rlnotes.learn.loop.EpisodeLimitWarning`
         says when the default limit cut episodes.
     history
         Return the (episodes, n) array of the estimates after each episode.
@@ -150,7 +152,7 @@ def mc_prediction(
         once, sampled by numpy from the model of ``env`` (an rlnotes
         :class:`~rlnotes.envs.MDPEnv`, ``policy`` an (S, A) array), all from one
         ``numpy.random.default_rng(seed)``; the same estimator, run for run, on
-        other random numbers (:class:`rlnotes._episodes.ModelRuns`).
+        other random numbers (:class:`rlnotes.learn._episodes.ModelRuns`).
 
     Examples
     --------
@@ -189,15 +191,15 @@ def visit_returns(keys, rewards, ok, gamma: float, first_visit: bool = True):
     """The return that follows each visit, in the episodes of many columns at once.
 
     The Monte Carlo core of the package: :func:`mc_prediction`,
-    :func:`rlnotes.helpers.mc_estimates`, :func:`rlnotes.batch.batch_mc` and
-    :func:`rlnotes.blackjack.mc_prediction` all learn from what it gives.
+    :func:`rlnotes.learn.helpers.mc_estimates`, :func:`rlnotes.learn.batch.batch_mc` and
+    :func:`rlnotes.games.blackjack.mc_prediction` all learn from what it gives.
 
     ``keys``, ``rewards`` and ``ok`` are (T, columns) arrays, one episode a column:
     ``keys[t, j]`` the integer visited at time ``t`` (a state, or a pair ``s * A +
     a``), ``rewards[t, j]`` the reward ``R_{t+1}`` that follows (0 after the
     episode's end), ``ok`` the steps that have a return (those of terminated
     episodes). ``G_t = R_{t+1} + gamma G_{t+1}``, backwards, as
-    :func:`rlnotes.returns.returns`.
+    :func:`rlnotes.mdp.returns.returns`.
 
     Returns the flat arrays ``column, key, G, visit``, column by column in time
     order, of the steps with a return; ``visit`` counts the earlier visits of the

@@ -1,10 +1,10 @@
 """The tabular control update rules and the epsilon-greedy choice, in one place.
 
 Each rule is written once and used both by the scalar agents of
-:mod:`rlnotes.agents` (one transition: ``q1`` a row of ``A`` values, ``r`` a float,
-``done`` a bool) and by the vectorised runs of :mod:`rlnotes.runs`,
-:mod:`rlnotes.planning` and :mod:`rlnotes.fa` (many transitions at once: ``q1`` an
-``(n, A)`` array, ``r`` and ``done`` arrays of length ``n``):
+:mod:`rlnotes.learn.agents` (one transition: ``q1`` a row of ``A`` values, ``r`` a
+float, ``done`` a bool) and by the vectorised runs of :mod:`rlnotes.learn.runs`,
+:mod:`rlnotes.learn.planning` and :mod:`rlnotes.learn.fa` (many transitions at once:
+``q1`` an ``(n, A)`` array, ``r`` and ``done`` arrays of length ``n``):
 
 - :func:`q_learning_target`: ``r + gamma max_a Q(s', a)`` (S&B eq. 6.8);
 - :func:`sarsa_target`: ``r + gamma Q(s', a')`` (S&B eq. 6.7); Double Q-learning

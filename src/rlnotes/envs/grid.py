@@ -45,9 +45,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _checks, _storage
-from ._storage import CSR
-from .models import MDP
+from .. import _checks
+from ..mdp import _storage
+from ..mdp._storage import CSR
+from ..mdp.models import MDP
 
 __all__ = [
     "ACTIONS",
@@ -302,7 +303,7 @@ def outcomes(
 
 @dataclass(frozen=True, eq=False, repr=False)
 class GridMDP(MDP):
-    """An :class:`~rlnotes.models.MDP` built from a grid map, with its picture.
+    """An :class:`~rlnotes.mdp.models.MDP` built from a grid map, with its picture.
 
     ``layout`` is the :class:`GridLayout` the environments render; ``reward`` is
     ``r(s, a, s') = E[R_{t+1} | s, a, s']`` (S&B eq. 3.6), shape (S, A, S), the

@@ -15,7 +15,8 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from . import _checks, mc
+from .. import _checks
+from . import mc
 from ._episodes import OneRun
 from .loop import Transition, rollout
 
@@ -94,8 +95,8 @@ def sample_episodes(
     """``n`` episodes of ``env`` acting with ``a = policy(s, rng)``.
 
     ``rng = numpy.random.default_rng(seed)``; ``env.reset(seed=seed)`` on the first
-    episode only. Each episode is the list of :class:`rlnotes.loop.Transition`, as
-    the prediction functions see it (:class:`rlnotes._episodes.OneRun`).
+    episode only. Each episode is the list of :class:`rlnotes.learn.loop.Transition`, as
+    the prediction functions see it (:class:`rlnotes.learn._episodes.OneRun`).
     """
     if not callable(policy):
         raise TypeError("policy must be a callable policy(s, rng) -> action")
@@ -118,9 +119,9 @@ def mc_estimates(
 
     The lecture's empirical means ``sum 1[S_t = s] G_t / sum 1[S_t = s]`` (and the
     same for ``(s, a)``), first-visit by default or every-visit, from the returns
-    of :func:`rlnotes.mc.visit_returns`. Episodes from :func:`sample_episodes`;
+    of :func:`rlnotes.learn.mc.visit_returns`. Episodes from :func:`sample_episodes`;
     Discrete spaces; truncated episodes have no returns and are skipped; unvisited
-    entries are 0. Arguments as in :func:`rlnotes.mc.mc_prediction`.
+    entries are 0. Arguments as in :func:`rlnotes.learn.mc.mc_prediction`.
 
     Examples
     --------

@@ -1,7 +1,7 @@
 """Planning and learning with a learned model (Sutton & Barto chapter 8).
 
 Three agents with the lecture's ``learn(s, a, r, s1, t)`` / ``predict(s)`` API,
-built on :class:`rlnotes.agents.QLearningAgent` (its ``Q`` table, epsilon-greedy
+built on :class:`rlnotes.learn.agents.QLearningAgent` (its ``Q`` table, epsilon-greedy
 ``predict`` and one-step Q-learning update):
 
 - :class:`DynaQAgent`: every real step is a Q-learning update, a model update and
@@ -35,10 +35,10 @@ from math import sqrt
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
+from ..envs.grid import GridMDP
 from .agents import QLearningAgent, state_key
 from .control import greedy_from, move, q_learning_target
-from .grid import GridMDP
 
 __all__ = [
     "DynaQAgent",
@@ -273,7 +273,7 @@ def updates_until_optimal(
     """
     if not hasattr(agent, "updates"):
         raise TypeError(f"agent must count its updates, got {type(agent).__name__}")
-    from .dp import value_iteration
+    from ..mdp.dp import value_iteration
 
     best = greedy_path_length(value_iteration(mdp).Q, mdp)
     nxt, rew, terminal = _deterministic(mdp)
@@ -562,7 +562,7 @@ def figure_8_2(
     Alpha 0.1, epsilon 0.1, gamma 0.95, ``Q = 0``, ties at random, as S&B. Returns,
     per number of planning steps, the (runs, episodes) episode lengths.
     """
-    from .examples import dyna_maze
+    from ..envs.examples import dyna_maze
 
     ns = [_checks.positive_int("planning_steps", n) for n in planning_steps]
     runs = _checks.positive_int("runs", runs, allow_zero=False)
@@ -621,7 +621,7 @@ def figure_8_4(
     deterministic maze). Returns per method its :class:`PlanningRuns` (``rewards``
     per step; ``rewards.cumsum(axis=1)`` is the figure's curve).
     """
-    from .examples import blocking_maze
+    from ..envs.examples import blocking_maze
 
     mazes = (blocking_maze(), blocking_maze(changed=True))
     return _changing_figure(
@@ -644,7 +644,7 @@ def figure_8_5(
     (Zhang's), with a larger ``kappa`` so that the bonus pays for the detour of
     exploring. Returns per method its :class:`PlanningRuns`.
     """
-    from .examples import shortcut_maze
+    from ..envs.examples import shortcut_maze
 
     mazes = (shortcut_maze(), shortcut_maze(changed=True))
     return _changing_figure(

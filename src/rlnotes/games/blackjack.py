@@ -33,8 +33,8 @@ from functools import cache
 
 import numpy as np
 
-from . import _checks
-from .mc import visit_returns
+from .. import _checks
+from ..learn.mc import visit_returns
 
 __all__ = [
     "HIT",
@@ -233,7 +233,7 @@ def _chunks(marks, size):
 
 def _columns(episode, state, action, reward):
     """The flat decisions of :func:`_simulate` as (T, episodes) arrays for
-    :func:`rlnotes.mc.visit_returns`: the states, the final reward after the
+    :func:`rlnotes.learn.mc.visit_returns`: the states, the final reward after the
     last decision (0 before it) and the steps that have a return (all)."""
     lengths = np.bincount(episode, minlength=len(reward))
     order = np.argsort(episode, kind="stable")  # each episode's decisions in order
@@ -255,7 +255,7 @@ def mc_prediction(
 
     No state repeats within a blackjack episode, so first-visit and every-visit MC
     coincide, and every state of an episode is followed by the same return, the
-    final reward (:func:`rlnotes.mc.visit_returns` with ``gamma = 1``). Episodes
+    final reward (:func:`rlnotes.learn.mc.visit_returns` with ``gamma = 1``). Episodes
     are simulated 100 000 at a time (sample means do not depend on the order).
     Returns ``{n: V after n episodes}`` for each checkpoint and for ``episodes``, of
     shape (2, 10, 10); states never visited are ``nan``.

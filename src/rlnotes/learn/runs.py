@@ -2,8 +2,9 @@
 
 Sutton & Barto's Figure 6.5 averages 10 000 runs of 300 episodes; played one
 episode at a time through gymnasium (:class:`rlnotes.envs.MDPEnv`,
-:class:`rlnotes.wrappers.RewardNoise`, :class:`rlnotes.wrappers.AllowedActions`
-and the agents of :mod:`rlnotes.agents`) that is millions of Python calls. Here
+:class:`rlnotes.learn.wrappers.RewardNoise`,
+:class:`rlnotes.learn.wrappers.AllowedActions` and the agents of
+:mod:`rlnotes.learn.agents`) that is millions of Python calls. Here
 each run is a row: every step, all live runs choose epsilon-greedily among the
 allowed actions (ties at random), sample ``s'`` from ``P`` and a reward
 ``R[s, a] + std[s, a] N(0, 1)``, and update their own tables, in the order the
@@ -16,8 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _checks
-from ._sampling import cumulative, draws
+from .. import _checks
+from .._sampling import cumulative, draws
+from ..mdp.models import MDP
 from .control import (
     epsilon_greedy,
     expected_sarsa_target,
@@ -26,7 +28,6 @@ from .control import (
     q_learning_target,
     sarsa_target,
 )
-from .models import MDP
 
 __all__ = ["METHODS", "ControlRuns", "control_runs", "figure_6_5", "q_learning_runs"]
 
@@ -48,7 +49,7 @@ class ControlRuns:
 
 
 #: The methods of :func:`control_runs`, with the target each uses
-#: (:mod:`rlnotes.control`).
+#: (:mod:`rlnotes.learn.control`).
 METHODS = ("q_learning", "double_q_learning", "sarsa", "expected_sarsa")
 
 
@@ -72,7 +73,8 @@ def control_runs(
     (S&B 6.10: tables A and B swapped at random, A picks, B evaluates), SARSA (S&B
     6.7: ``A'`` drawn epsilon-greedily in ``S'`` and taken next) or Expected SARSA
     (S&B 6.9; it needs every action allowed), with the targets of
-    :mod:`rlnotes.control`, the ones the agents of :mod:`rlnotes.agents` use.
+    :mod:`rlnotes.learn.control`, the ones the agents of :mod:`rlnotes.learn.agents`
+    use.
 
     Each run starts from ``Q = 0`` and plays ``episodes`` episodes from state
     index ``start``, acting epsilon-greedily among ``mdp.allowed`` actions (in
@@ -80,7 +82,7 @@ def control_runs(
     allowed actions, no bootstrap after a terminal state. ``alpha`` is a number
     or one per run. Rewards are ``R[s, a]`` plus Gaussian noise of standard
     deviation ``reward_std`` (a number or an (S, A) array, as
-    :class:`rlnotes.wrappers.RewardNoise`). Episodes are cut after ``max_steps``
+    :class:`rlnotes.learn.wrappers.RewardNoise`). Episodes are cut after ``max_steps``
     steps. With ``together`` all runs play episode ``k`` at once (the runs that
     have ended it wait); otherwise each run starts its next episode as soon as
     one ends, which makes fewer loop steps when episode lengths vary.
@@ -233,7 +235,7 @@ def figure_6_5(
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """S&B Figure 6.5: % left actions from A, Q-learning against Double Q-learning.
 
-    On :func:`rlnotes.examples.maximization_bias` with B's rewards N(-0.1, 1),
+    On :func:`rlnotes.envs.examples.maximization_bias` with B's rewards N(-0.1, 1),
     gamma 1. Returns, per method, the percentage of runs that went left from A in
     each episode and its standard error over the runs.
 
@@ -244,7 +246,7 @@ def figure_6_5(
     >>> left.shape, bool(left[5:].mean() > out["Double Q-learning"][0][5:].mean())
     ((20,), True)
     """
-    from .examples import maximization_bias
+    from ..envs.examples import maximization_bias
 
     mdp = maximization_bias(n_b_actions)
     A = mdp.index("A")

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
 from ._storage import CSR, finite_states, reachable, solve
 from .models import (
     MDP,
@@ -177,7 +177,7 @@ def _proper_greedy(mdp: MDP, Q: np.ndarray) -> np.ndarray:
     """A greedy policy for ``Q`` that reaches a terminal state when it can.
 
     With gamma < 1 any greedy policy of ``Q*`` is optimal. With gamma = 1, ties can
-    hide a loop: on chapter 5's left/right MDP (``rlnotes.examples.random_walk()``,
+    hide a loop: on chapter 5's left/right MDP (``rlnotes.envs.examples.random_walk()``,
     the random walk's chain with the direction chosen) every inner state has
     ``V* = 1``, and lowest-index ties send A right and B left forever. So among
     the tied best actions we pick, state by state outwards from the terminal

@@ -17,16 +17,16 @@ Conventions (Sutton & Barto 2018, David Silver's RL course):
 Storage. ``P`` may be given dense, as above, or as a ``scipy.sparse`` matrix: a
 chain's ``(S, S)``; an MDP's one ``(S*A, S)`` matrix whose row ``s*A + a`` is
 ``P[s, a]``, or a list of ``A`` ``(S, S)`` matrices, one per action. Every model
-keeps its transitions in one :class:`rlnotes._storage.Storage` (``model.storage``):
+keeps its transitions in one :class:`rlnotes.mdp._storage.Storage` (``model.storage``):
 one sparse CSR representation (``chain.P_csr``, ``mrp.P_csr``, ``mdp.P_sa``,
 built on first use) and, for models of at most ``DENSE_LIMIT`` entries, the
 dense textbook view ``P`` (kept, or built on first use). The algorithms use
 dense numpy products on small models (``DENSE_KERNEL_LIMIT``), so their numbers
 are exactly those of the formulas as written, and sparse products on big ones.
-The limits are set in :mod:`rlnotes._storage`.
+The limits are set in :mod:`rlnotes.mdp._storage`.
 
 ``MDP.from_gymnasium`` reads a gymnasium toy-text table with
-:func:`rlnotes._toytext.read_table`.
+:func:`rlnotes.mdp._toytext.read_table`.
 """
 
 from __future__ import annotations
@@ -37,7 +37,8 @@ from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
-from . import _checks, _sampling, _toytext, chains
+from .. import _checks, _sampling
+from . import _toytext, chains
 from ._storage import (
     CSR,
     DENSE_KERNEL_LIMIT,
@@ -261,11 +262,11 @@ class MarkovChain(_Labelled):
         mu = self.start_distribution(start)
         return mu @ np.linalg.matrix_power(self.P, k)
 
-    # Structure (rlnotes.chains): classes, period, stationary distributions.
+    # Structure (rlnotes.mdp.chains): classes, period, stationary distributions.
 
     def communication_classes(self) -> list[tuple]:
         """The communication classes as tuples of state labels (see
-        :func:`rlnotes.chains.communication_classes`)."""
+        :func:`rlnotes.mdp.chains.communication_classes`)."""
         return [self._labels_of(c) for c in chains.communication_classes(self.P)]
 
     def recurrent_classes(self) -> list[tuple]:
@@ -296,7 +297,7 @@ class MarkovChain(_Labelled):
 
         Row ``i`` lives on ``recurrent_classes()[i]``; every stationary
         distribution is a mixture of the rows. Computed by GTH
-        (:func:`rlnotes.chains.gth_solve`), which stays accurate on nearly
+        (:func:`rlnotes.mdp.chains.gth_solve`), which stays accurate on nearly
         reducible chains.
         """
         pi = chains.stationary_distributions(self.P)
@@ -615,7 +616,7 @@ class MDP(_Labelled):
         read from its table ``env.unwrapped.P[s][a] = [(p, s', r, terminated)]``.
 
         States entered with ``terminated=True``, and those occupied only after an
-        episode has ended, become terminal: :func:`rlnotes._toytext.read_table`.
+        episode has ended, become terminal: :func:`rlnotes.mdp._toytext.read_table`.
         """
         csr, R, terminal = _toytext.read_table(env)
         return cls(csr, R, gamma, terminal=terminal)
@@ -639,7 +640,7 @@ def _mask(name, value, shape, default) -> np.ndarray:
 def _mdp_transitions(value):
     """An MDP's ``P`` as ``(dense or None, CSR or None, S, A)``, shape-checked.
 
-    :class:`rlnotes._storage.CSR` arrays (what the package's builders make) are
+    :class:`rlnotes.mdp._storage.CSR` arrays (what the package's builders make) are
     taken as they are: canonical already."""
     if isinstance(value, CSR):
         csr = value

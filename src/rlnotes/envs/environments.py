@@ -1,10 +1,10 @@
 """Gymnasium environments that sample from the package's MDPs.
 
-The dynamics of every environment here *are* an :class:`~rlnotes.models.MDP`:
+The dynamics of every environment here *are* an :class:`~rlnotes.mdp.models.MDP`:
 ``step`` draws ``s' ~ P[s, a, .]`` with ``self.np_random`` and pays
 ``r(s, a, s')``, so dynamic programming solves exactly the model an agent learns
 from. :class:`MDPEnv` wraps any MDP; :class:`GridWorldEnv` adds pictures and
-``(row, col)`` observations for grids built by :mod:`rlnotes.grid`. Importing
+``(row, col)`` observations for grids built by :mod:`rlnotes.envs.grid`. Importing
 :mod:`rlnotes` registers the environments below with gymnasium by string entry
 point (or let gymnasium import it: ``gymnasium.make("rlnotes:rlnotes/Maze-5x5-v0")``).
 
@@ -34,7 +34,8 @@ Common behaviour
 Registered environments
 -----------------------
 
-``rlnotes/Maze-5x5-v0``: the lecture's maze (:func:`rlnotes.examples.lecture_maze`).
+``rlnotes/Maze-5x5-v0``: the lecture's maze
+(:func:`rlnotes.envs.examples.lecture_maze`).
     *Description*: a 5x5 maze, the agent starts top left and must reach the target
     bottom right, going round the walls (the array the lecture prints).
     *Actions*: ``Discrete(4)``: 0 up, 1 down, 2 right, 3 left; deterministic,
@@ -49,7 +50,7 @@ Registered environments
     (0 free, 1 wall, 2 player, 3 target); ``"rgb_array"`` draws the grid.
 
 ``rlnotes/Assignment-v0``: the assignment's example environment
-(:func:`rlnotes.examples.assignment_grid`).
+(:func:`rlnotes.envs.examples.assignment_grid`).
     *Description*: a 10x10 grid with two goals and three obstacles, in the
     lecture's ``(x, y)`` converted to ``(row, col) = (y, x)``.
     *Actions*: ``Discrete(4)`` as above. *Observations*: ``(row, col)`` in
@@ -59,7 +60,7 @@ Registered environments
     steps (truncation).
 
 ``rlnotes/WindyGridworld-v0``: Sutton & Barto's Example 6.5
-(:func:`rlnotes.examples.windy_gridworld`).
+(:func:`rlnotes.envs.examples.windy_gridworld`).
     *Description*: 7x10 grid; the wind of the column the agent leaves pushes it up
     ``(0, 0, 0, 1, 1, 1, 2, 2, 1, 0)`` cells.
     *Actions*: ``Discrete(4)`` as above. *Observations*: ``(row, col)`` in
@@ -69,7 +70,7 @@ Registered environments
     epsilon-greedy learner from ``Q = 0`` take a few hundred to a few thousand).
 
 ``rlnotes/RandomWalk-v0``: Sutton & Barto's Example 6.2
-(:func:`rlnotes.examples.random_walk`).
+(:func:`rlnotes.envs.examples.random_walk`).
     *Description*: the chain ``L A B C D E R`` with terminal ends.
     *Actions*: ``Discrete(2)``: 0 left, 1 right (deterministic).
     *Observations*: ``Discrete(7)``, the state index: 0 is ``L``, 1..5 are A..E,
@@ -79,7 +80,7 @@ Registered environments
     probability below 1e-60).
 
 ``rlnotes/GridWorld4x3-v0``: Russell & Norvig's 4x3 world
-(:func:`rlnotes.examples.russell_norvig_4x3`).
+(:func:`rlnotes.envs.examples.russell_norvig_4x3`).
     *Description*: 3x4 grid, wall at ``(1, 1)``, exits +1 at ``(0, 3)`` and -1 at
     ``(1, 3)``; the agent moves as intended with probability 0.8, at right angles
     with 0.1 each.
@@ -108,11 +109,11 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from .._registration import ENV_IDS, register_envs
+from .._sampling import cumulative, cumulative_segments, draw
+from ..mdp.models import MDP
 from . import examples
-from ._registration import ENV_IDS, register_envs
-from ._sampling import cumulative, cumulative_segments, draw
 from .grid import GridLayout, GridMDP, check_reward, check_reward_data
-from .models import MDP
 
 __all__ = [
     "ENV_IDS",
@@ -139,7 +140,7 @@ class MDPEnv(gymnasium.Env):
         non-terminal states). It may not put probability on terminal states.
     reward : array (S, A, S), optional
         ``r(s, a, s')`` paid on a sampled transition; must average to ``mdp.R``.
-        Default: ``mdp.reward`` for a :class:`~rlnotes.grid.GridMDP`, otherwise
+        Default: ``mdp.reward`` for a :class:`~rlnotes.envs.grid.GridMDP`, otherwise
         ``R[s, a]`` whatever ``s'``.
     render_mode : None or "ansi"
         ``"ansi"`` renders the current state's label.
@@ -294,7 +295,7 @@ CELL_PIXELS = 32
 
 
 class GridWorldEnv(MDPEnv):
-    """An :class:`MDPEnv` of a grid world built by :mod:`rlnotes.grid`.
+    """An :class:`MDPEnv` of a grid world built by :mod:`rlnotes.envs.grid`.
 
     Parameters
     ----------
@@ -316,7 +317,7 @@ class GridWorldEnv(MDPEnv):
     ):
         if not isinstance(mdp, GridMDP):
             raise TypeError(
-                f"GridWorldEnv needs a GridMDP (from rlnotes.grid.build), got "
+                f"GridWorldEnv needs a GridMDP (from rlnotes.envs.grid.build), got "
                 f"{type(mdp).__name__}"
             )
         if observation not in ("cell", "index"):

@@ -1,7 +1,7 @@
 """Policies of a tabular MDP as (S, A) arrays of probabilities ``pi[s, a] = pi(a|s)``.
 
 A deterministic policy is the special case of one-hot rows. Every function here returns
-a read-only array; ``check_policy`` (defined with the models, :mod:`rlnotes.models`)
+a read-only array; ``check_policy`` (defined with the models, :mod:`rlnotes.mdp.models`)
 is the validation every consumer goes through.
 """
 

@@ -1,7 +1,7 @@
 """Classic tabular models from the lecture and its sources.
 
 Each function returns a fresh model and says which table or figure it reproduces.
-Grid worlds are built with :func:`rlnotes.grid.build`: states are ``(row, col)``
+Grid worlds are built with :func:`rlnotes.envs.grid.build`: states are ``(row, col)``
 cells, row 0 at the top, actions ``("up", "down", "right", "left")``.
 """
 
@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
+from ..mdp.models import MDP, MRP, MarkovChain
 from .grid import GridMDP, build
-from .models import MDP, MRP, MarkovChain
 
 __all__ = [
     "ASSIGNMENT_MAP",
@@ -423,7 +423,7 @@ def car_rental(
     truncation of the distributions). ``P`` is built as outer products of the two
     locations' transition matrices.
     """
-    from . import _checks
+    from .. import _checks
 
     max_cars = _checks.positive_int("max_cars", max_cars, allow_zero=False)
     max_move = _checks.positive_int("max_move", max_move)
@@ -486,7 +486,7 @@ def random_walk_chain(
     ``v(i) = i / 10 - 1``: -0.9, -0.8, ..., 0.9. With ``n_states=5, left_reward=0``
     it is the walk of Example 6.2 (:func:`random_walk`).
     """
-    from . import _checks
+    from .. import _checks
 
     n = _checks.positive_int("n_states", n_states, allow_zero=False)
     left = float(_checks.real_array("left_reward", left_reward, ()))
@@ -518,11 +518,11 @@ def maximization_bias(n_b_actions: int = 10, mean: float = -0.1) -> MDP:
     ``B``) and ``1`` (right, to ``R``), both with reward 0. In ``B`` all of the
     ``n_b_actions`` actions ``0 .. n_b_actions - 1`` lead to ``L`` with expected
     reward ``mean``; S&B draw that reward from N(-0.1, 1), which
-    :class:`rlnotes.wrappers.RewardNoise` adds to a sampled episode. Going right
+    :class:`rlnotes.learn.wrappers.RewardNoise` adds to a sampled episode. Going right
     is optimal (``V*(A) = 0``) but with noisy estimates ``max_a Q(B, a)`` is biased
     upwards, so Q-learning goes left more often at first. gamma 1.
     """
-    from . import _checks
+    from .. import _checks
 
     n = _checks.positive_int("n_b_actions", n_b_actions, allow_zero=False)
     mean = float(_checks.real_array("mean", mean, ()))
@@ -741,7 +741,7 @@ def baird(gamma: float = 0.99) -> MDP:
     goes to one of the six upper states ``1 .. 6`` uniformly, ``"solid"`` to the
     lower state ``7``. S&B's behaviour policy takes dashed with probability 6/7, the
     target policy always solid; so ``v_pi = 0``. The linear features are
-    :func:`rlnotes.fa.baird_features`.
+    :func:`rlnotes.learn.fa.baird_features`.
 
     >>> mdp = baird()
     >>> (mdp.P[0, 0] * 6).tolist(), mdp.P[3, 1].tolist()

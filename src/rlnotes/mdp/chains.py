@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
 
 #: The structure functions: each takes a transition matrix P and checks it
 #: (the tests and tests/test_badinput_dp.py iterate over this one list).

@@ -2,11 +2,12 @@
 runs at once sampled by numpy from the model of an :class:`~rlnotes.envs.MDPEnv`.
 
 The one episode-collection mechanism of the package:
-:func:`rlnotes.mc.mc_prediction`, the TD methods of :mod:`rlnotes.td` and
-:func:`rlnotes.helpers.sample_episodes` learn from what a *source* gives, with each
-update written once for both sources:
+:func:`rlnotes.learn.mc.mc_prediction`, the TD methods of :mod:`rlnotes.learn.td` and
+:func:`rlnotes.learn.helpers.sample_episodes` learn from what a *source* gives, with
+each update written once for both sources:
 
-- :class:`OneRun` steps a gymnasium environment through :func:`rlnotes.loop.rollout`
+- :class:`OneRun` steps a gymnasium environment through
+:func:`rlnotes.learn.loop.rollout`
   (run 0, Python scalars);
 - :class:`ModelRuns` samples ``runs`` independent runs from the env's model with
   numpy, many episodes side by side, then hands them out one episode at a time.
@@ -17,7 +18,7 @@ states entered at termination (``None`` if none), scalars for one run and arrays
 over the runs still in their episode (a prefix of the runs, shrinking as they end).
 ``arrays()`` gives the whole episode of every run as (T, runs) arrays, for Monte
 Carlo; ``OneRun.steps()`` the transitions themselves. ``cut`` counts the episodes
-truncated at ``max_steps`` (for :func:`rlnotes.loop.warn_truncated`).
+truncated at ``max_steps`` (for :func:`rlnotes.learn.loop.warn_truncated`).
 """
 
 from __future__ import annotations
@@ -27,9 +28,9 @@ from collections import deque
 import gymnasium
 import numpy as np
 
-from . import _checks
-from ._sampling import cumulative, draws
-from .models import check_policy
+from .. import _checks
+from .._sampling import cumulative, draws
+from ..mdp.models import check_policy
 
 #: Wrappers that do not change what an MDPEnv samples (TimeLimit sets the limit).
 _NEUTRAL = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
@@ -43,7 +44,8 @@ _BLOCK_ROWS, _FIRST_ROWS, _BLOCK_STEPS = 1 << 14, 1 << 10, 1 << 20
 class OneRun:
     """One run on a gymnasium ``env``, acting with ``act(s)``.
 
-    ``env.reset(seed=seed)`` on the first episode only, as :func:`rlnotes.loop.rollout`.
+    ``env.reset(seed=seed)`` on the first episode only, as
+    :func:`rlnotes.learn.loop.rollout`.
     """
 
     runs = 1
@@ -53,7 +55,7 @@ class OneRun:
         self.cut = 0
 
     def steps(self, first: bool):
-        """The :class:`~rlnotes.loop.Transition` of one episode, lazily."""
+        """The :class:`~rlnotes.learn.loop.Transition` of one episode, lazily."""
         from .loop import rollout
 
         seed = self.seed if first else None
@@ -94,7 +96,7 @@ class ModelRuns:
     """
 
     def __init__(self, env, pi, runs, episodes, seed, max_steps):
-        from .envs import MDPEnv
+        from ..envs.environments import MDPEnv
 
         self.runs = _checks.positive_int("runs", runs, allow_zero=False)
         base, limit = env, None

@@ -1,7 +1,7 @@
 """Storage of a model's transitions: CSR arrays, dense views, the linear solve.
 
 Private to the package (its names are public inside it): the models keep their
-``P`` in a :class:`Storage`, and the algorithms (``rlnotes.dp``) run on its
+``P`` in a :class:`Storage`, and the algorithms (``rlnotes.mdp.dp``) run on its
 dense array or on its :class:`CSR` arrays, whichever the model's size calls for.
 
 - :class:`CSR`: a compressed-sparse-row matrix as plain numpy arrays, with the
@@ -21,7 +21,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
 
 #: Largest dense transition array (entries) a model keeps or builds as ``P``.
 DENSE_LIMIT = 20_000_000

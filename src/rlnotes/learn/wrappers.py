@@ -4,7 +4,7 @@
 N(-0.1, 1) rewards of Sutton & Barto's Example 6.7 on top of the expected reward
 ``R[s, a]`` an :class:`rlnotes.envs.MDPEnv` pays. :class:`AllowedActions` restricts
 a tabular agent's epsilon-greedy choice to the actions a state allows (the MDP's
-``allowed`` mask), since the agents of :mod:`rlnotes.agents` choose among all
+``allowed`` mask), since the agents of :mod:`rlnotes.learn.agents` choose among all
 ``n_actions`` everywhere.
 """
 
@@ -15,7 +15,7 @@ from numbers import Real
 import gymnasium
 import numpy as np
 
-from . import _checks
+from .. import _checks
 from .agents import state_key
 
 __all__ = ["AllowedActions", "RewardNoise"]
@@ -87,7 +87,7 @@ class AllowedActions:
     Parameters
     ----------
     agent
-        A :class:`rlnotes.agents.TabularAgent` (``Q``, ``epsilon``, ``rng``).
+        A :class:`rlnotes.learn.agents.TabularAgent` (``Q``, ``epsilon``, ``rng``).
     allowed
         Boolean (S, A) array, ``mdp.allowed``; states are the indices 0 .. S-1.
     """

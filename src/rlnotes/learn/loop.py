@@ -1,7 +1,8 @@
 """The lecture's "simple RL loop" on the gymnasium API (``step`` returns 5 values).
 
 :func:`rollout` is the one place that steps an environment; :func:`run_episodes`
-(agents) and the prediction methods (:mod:`rlnotes.mc`, :mod:`rlnotes.td`) use it.
+(agents) and the prediction methods (:mod:`rlnotes.learn.mc`, :mod:`rlnotes.learn.td`)
+use it.
 
 Nothing runs forever: ``run_episodes`` and the prediction methods cut every episode
 at ``max_steps`` (default :data:`MAX_STEPS`, 10 000 steps) and, when that default
@@ -16,7 +17,7 @@ import warnings
 from collections.abc import Callable, Iterator
 from typing import NamedTuple
 
-from . import _checks
+from .. import _checks
 
 #: Default step limit per episode of ``run_episodes``, ``mc_prediction`` and
 #: ``td0_prediction``.

@@ -35,8 +35,8 @@ from numbers import Real
 
 import numpy as np
 
-from . import _checks
-from ._sampling import draws
+from .. import _checks
+from .._sampling import draws
 
 __all__ = [
     "BanditResult",

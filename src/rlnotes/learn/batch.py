@@ -9,8 +9,9 @@ means of the returns observed after each state. We have the model, so both limit
 are also computed exactly (:func:`certainty_equivalence`, :func:`sample_means`).
 
 Episodes are sequences of transitions with attributes ``s``, ``r``, ``s1`` and
-``terminated`` (the :class:`rlnotes.loop.Transition` of :func:`rlnotes.loop.rollout`),
-states ``0 .. n_states - 1``. A terminal transition does not bootstrap.
+``terminated`` (the :class:`rlnotes.learn.loop.Transition` of
+:func:`rlnotes.learn.loop.rollout`), states ``0 .. n_states - 1``. A terminal transition
+does not bootstrap.
 """
 
 from __future__ import annotations
@@ -19,9 +20,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
+from ..mdp.models import MRP, SWEEP_LIMIT
 from .mc import visit_returns
-from .models import MRP, SWEEP_LIMIT
 
 __all__ = [
     "batch_mc",
@@ -52,7 +53,7 @@ def _transitions(episodes, n_states: int):
             except AttributeError:
                 raise TypeError(
                     f"episode {k} holds {step!r}; expected transitions with "
-                    "s, r, s1 and terminated (rlnotes.loop.Transition)"
+                    "s, r, s1 and terminated (rlnotes.learn.loop.Transition)"
                 ) from None
         lengths.append(len(episode))
     s, s1 = np.array(s), np.array(s1)
@@ -97,7 +98,7 @@ def _iterate(increment, V, theta, alpha) -> np.ndarray:
 
 
 def _mc_targets(s, r, done, lengths, gamma, first_visit):
-    """The return after each usable visit (:func:`rlnotes.mc.visit_returns`, one
+    """The return after each usable visit (:func:`rlnotes.learn.mc.visit_returns`, one
     episode a column); truncated episodes have no returns."""
     start = np.cumsum(lengths) - lengths
     column = np.repeat(np.arange(len(lengths)), lengths)
@@ -245,7 +246,7 @@ def random_walk_batches(
     """S&B Figure 6.2: RMS error of batch TD(0) and batch MC on the random walk.
 
     For each run, episodes of the uniform random policy on Example 6.2's walk
-    (:func:`rlnotes.examples.random_walk`, from C) are added to the batch one at a
+    (:func:`rlnotes.envs.examples.random_walk`, from C) are added to the batch one at a
     time, and after each the two batch estimates are computed at their limits,
     exactly, from ``V0 = 0.5``. The ``runs`` walks are simulated side by side by
     numpy from one generator ``default_rng(seed)`` and the batch statistics kept

@@ -1,0 +1,1 @@
+"""Self-contained games with their own dynamics: the k-armed testbed and blackjack."""

@@ -1,0 +1,1 @@
+"""Learning from experience: agents, the loop, MC, TD, traces, planning, FA."""

@@ -1,0 +1,1 @@
+"""The tabular core: chains, MRPs and MDPs, policies, returns, dynamic programming."""
