@@ -240,14 +240,30 @@ def labels_tuple(name: str, labels, n: int) -> tuple:
     return labels
 
 
-def positive_int(name: str, value, allow_zero: bool = True) -> int:
-    """``value`` as an int >= 0 (or >= 1)."""
+def _integer(name: str, value, low: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise TypeError(f"{name} must be an integer, got {value!r}")
-    low = 0 if allow_zero else 1
     if value < low:
         raise ValueError(f"{name} must be >= {low}, got {value}")
     return int(value)
+
+
+def positive_int(name: str, value) -> int:
+    """``value`` as an int >= 1 (bools refused): a count of episodes, runs, ...
+
+    >>> positive_int("runs", 3)
+    3
+    """
+    return _integer(name, value, 1)
+
+
+def nonnegative_int(name: str, value) -> int:
+    """``value`` as an int >= 0 (bools refused): an index, a seed, a step count.
+
+    >>> nonnegative_int("start", 0)
+    0
+    """
+    return _integer(name, value, 0)
 
 
 def finite_real(name: str, value) -> float:

@@ -425,8 +425,8 @@ def car_rental(
     """
     from .. import _checks
 
-    max_cars = _checks.positive_int("max_cars", max_cars, allow_zero=False)
-    max_move = _checks.positive_int("max_move", max_move)
+    max_cars = _checks.positive_int("max_cars", max_cars)
+    max_move = _checks.nonnegative_int("max_move", max_move)
     rental_credit = float(_checks.real_array("rental_credit", rental_credit, ()))
     move_cost = float(_checks.real_array("move_cost", move_cost, ()))
     lams = _checks.real_array("requests", requests, (2,))
@@ -488,7 +488,7 @@ def random_walk_chain(
     """
     from .. import _checks
 
-    n = _checks.positive_int("n_states", n_states, allow_zero=False)
+    n = _checks.positive_int("n_states", n_states)
     left = float(_checks.real_array("left_reward", left_reward, ()))
     right = float(_checks.real_array("right_reward", right_reward, ()))
     S = n + 2
@@ -524,7 +524,7 @@ def maximization_bias(n_b_actions: int = 10, mean: float = -0.1) -> MDP:
     """
     from .. import _checks
 
-    n = _checks.positive_int("n_b_actions", n_b_actions, allow_zero=False)
+    n = _checks.positive_int("n_b_actions", n_b_actions)
     mean = float(_checks.real_array("mean", mean, ()))
     L, B, A, R_ = range(4)
     k = max(n, 2)
@@ -711,8 +711,8 @@ def random_walk_1000(n_states: int = 1000, jump: int = 100, gamma: float = 1.0) 
     >>> walk.n_states, float(walk.P[1, 0, 0]), float(walk.R[950, 1])
     (1002, 1.0, 0.5)
     """
-    n = _checks.positive_int("n_states", n_states, allow_zero=False)
-    k = _checks.positive_int("jump", jump, allow_zero=False)
+    n = _checks.positive_int("n_states", n_states)
+    k = _checks.positive_int("jump", jump)
     gamma = _checks.gamma_value(gamma)
     S = n + 2
     inner = np.arange(1, n + 1)

@@ -234,7 +234,7 @@ def parse(text_map, terminals=None, teleports=None, wind=None) -> GridLayout:
     else:
         if isinstance(wind, str) or not isinstance(wind, Sequence | np.ndarray):
             raise TypeError(f"wind must be a sequence of integers, got {wind!r}")
-        wind = tuple(_checks.positive_int("wind strength", w) for w in wind)
+        wind = tuple(_checks.nonnegative_int("wind strength", w) for w in wind)
         if len(wind) != n_cols:
             raise ValueError(
                 f"wind has {len(wind)} entries but the map has {n_cols} columns"

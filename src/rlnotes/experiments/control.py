@@ -82,16 +82,12 @@ def figure_6_3(
     )
     phases = {
         "interim": (
-            _checks.positive_int("interim_runs", interim_runs, allow_zero=False),
-            _checks.positive_int(
-                "interim_episodes", interim_episodes, allow_zero=False
-            ),
+            _checks.positive_int("interim_runs", interim_runs),
+            _checks.positive_int("interim_episodes", interim_episodes),
         ),
         "asymptotic": (
-            _checks.positive_int("asymptotic_runs", asymptotic_runs, allow_zero=False),
-            _checks.positive_int(
-                "asymptotic_episodes", asymptotic_episodes, allow_zero=False
-            ),
+            _checks.positive_int("asymptotic_runs", asymptotic_runs),
+            _checks.positive_int("asymptotic_episodes", asymptotic_episodes),
         ),
     }
     cliff, start = cliff_walking()
@@ -172,7 +168,7 @@ def figure_7_4(
     >>> len(out.updated[1]), len(out.updated[10]) <= 10
     (1, True)
     """
-    ns = tuple(_checks.positive_int("n", n, allow_zero=False) for n in ns)
+    ns = tuple(_checks.positive_int("n", n) for n in ns)
     alpha = _checks.unit_interval("alpha", alpha, open_low=True)
     explore = _checks.unit_interval("explore", explore)
     from ..mdp.dp import value_iteration

@@ -91,8 +91,8 @@ def figure_5_3(runs: int = 100, episodes: int = 10_000, seed: int | None = 0) ->
     >>> r.ordinary.shape, bool(r.mse("weighted")[-1] < r.mse("ordinary")[-1])
     ((2, 100), True)
     """
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
+    episodes = _checks.positive_int("episodes", episodes)
     n = runs * episodes
     ep, s, a, reward = blackjack.play_random(n, seed, start=EXAMPLE_5_4_STATE)
     pi = np.eye(2)[np.asarray(blackjack.stick_on(20)).ravel()]
@@ -140,9 +140,9 @@ def figure_5_4(
     >>> o.shape, n[-3:].tolist(), bool(np.all(w[:, -1] == 1.0))
     ((2, 103), [215, 464, 1000], True)
     """
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
-    points = _checks.positive_int("points", points, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
+    episodes = _checks.positive_int("episodes", episodes)
+    points = _checks.positive_int("points", points)
     early = np.arange(1, min(episodes, 100) + 1)
     n = np.unique(np.r_[early, np.geomspace(1, episodes, points).round()].astype(int))
     rng = np.random.default_rng(seed)

@@ -41,7 +41,7 @@ def example_6_2(
     unknown = set(alphas) - {"TD", "MC"}
     if unknown:
         raise ValueError(f"methods must be 'TD' or 'MC', got {sorted(unknown)}")
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
     env = gymnasium.make("rlnotes/RandomWalk-v0")
     mdp = env.unwrapped.mdp
     pi = policies.uniform_policy(mdp)

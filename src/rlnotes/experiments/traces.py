@@ -36,8 +36,8 @@ TRUE_19 = np.arange(1, 20) / 10 - 1  # S&B Example 7.1: v(i) = i / 10 - 1
 def _grid(method, params, alphas, runs: int, episodes: int, seed: int, **kw):
     """RMS error over the 19 states and the first episodes: (mean, standard error)
     over runs, for each parameter (rows) and step size (columns)."""
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
+    episodes = _checks.positive_int("episodes", episodes)
     rng = np.random.default_rng(seed)
     data = concatenate([walk_episodes(runs, 19, rng) for _ in range(episodes)])
     params = np.asarray(params, dtype=float)

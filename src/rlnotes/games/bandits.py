@@ -82,8 +82,8 @@ def testbed(
     >>> testbed(2, k=3, std=0.0).q_star.tolist()
     [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
     """
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    k = _checks.positive_int("k", k, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
+    k = _checks.positive_int("k", k)
     mean = float(_checks.real_array("mean", mean, ()))
     if isinstance(std, bool) or not isinstance(std, Real):
         raise TypeError(f"std must be a real number, got {type(std).__name__}")
@@ -209,7 +209,7 @@ def simulate(
     """
     if not isinstance(bed, Testbed):
         raise TypeError(f"bed must be a Testbed (see testbed()), got {bed!r}")
-    steps = _checks.positive_int("steps", steps, allow_zero=False)
+    steps = _checks.positive_int("steps", steps)
     gradient = _flag("gradient", gradient)
     baseline = _flag("baseline", baseline)
     if gradient:

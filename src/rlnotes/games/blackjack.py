@@ -59,7 +59,7 @@ _P_CARD = {c: (4 if c == 10 else 1) / 13 for c in range(1, 11)}
 
 def stick_on(threshold: int = 20) -> np.ndarray:
     """The policy that sticks on a sum of ``threshold`` or more and hits below it."""
-    threshold = _checks.positive_int("threshold", threshold)
+    threshold = _checks.nonnegative_int("threshold", threshold)
     pi = np.full(SHAPE, HIT, dtype=int)
     pi[:, max(threshold - 12, 0) :, :] = STICK
     return pi
@@ -209,12 +209,12 @@ def play(pi, episodes: int, seed: int | None = None, cards=None):
     than ``k`` cards.
     """
     flat = np.asarray(_policy(pi)).ravel()
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    episodes = _checks.positive_int("episodes", episodes)
     return _simulate(np.random.default_rng(seed), flat, episodes, cards=cards)
 
 
 def _checkpoints(episodes, checkpoints) -> list[int]:
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    episodes = _checks.positive_int("episodes", episodes)
     marks = sorted({episodes, *(checkpoints or ())})
     if marks[0] < 1 or marks[-1] > episodes:
         raise ValueError(f"checkpoints must lie in 1 .. {episodes}, got {checkpoints}")
@@ -317,7 +317,7 @@ def mc_es(
     """
     pi = np.asarray(_policy(stick_on(20) if pi0 is None else pi0)).ravel()
     marks = _checkpoints(episodes, checkpoints)
-    batch = _checks.positive_int("batch", batch, allow_zero=False)
+    batch = _checks.positive_int("batch", batch)
     rng = np.random.default_rng(seed)
     total, N, out = np.zeros(400), np.zeros(400), {}
     for size, mark in _chunks(marks, batch):
@@ -350,7 +350,7 @@ def mc_control(
     if not glie:
         epsilon = _checks.unit_interval("epsilon", epsilon)
     marks = _checkpoints(episodes, checkpoints)
-    batch = _checks.positive_int("batch", batch, allow_zero=False)
+    batch = _checks.positive_int("batch", batch)
     rng = np.random.default_rng(seed)
     pi = np.asarray(stick_on(20)).ravel()
     total, N, out, done = np.zeros(400), np.zeros(400), {}, 0
@@ -519,7 +519,7 @@ def play_random(episodes: int, seed=None, start=None):
     >>> s[:3].tolist()  # every episode starts in 100 * 1 + 10 * (13 - 12) + 2 - 1
     [111, 111, 111]
     """
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    episodes = _checks.positive_int("episodes", episodes)
     rng = np.random.default_rng(seed)
     starts = None
     if start is not None:
@@ -560,7 +560,7 @@ def off_policy_mc_control(
     ((2, 10, 10, 2), (2, 10, 10), True)
     """
     marks = _checkpoints(episodes, [int(c) for c in checkpoints])
-    batch = _checks.positive_int("batch", batch, allow_zero=False)
+    batch = _checks.positive_int("batch", batch)
     rng = np.random.default_rng(seed)
     pi = np.asarray(stick_on(20)).ravel()
     WG, C, out = np.zeros(400), np.zeros(400), {}

@@ -197,12 +197,12 @@ def grade(
     seeds = [int(s) for s in seeds]
     if not seeds:
         raise ValueError("seeds must not be empty")
-    _checks.positive_int("need", need, allow_zero=False)
+    _checks.positive_int("need", need)
     if need > len(seeds):
         raise ValueError(
             f"need ({need}) must be at most the number of seeds ({len(seeds)})"
         )
-    _checks.positive_int("cases", cases, allow_zero=False)
+    _checks.positive_int("cases", cases)
     if not tolerance >= 0:
         raise ValueError(f"tolerance must be >= 0, got {tolerance!r}")
     if isinstance(agents, str):

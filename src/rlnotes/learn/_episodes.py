@@ -98,7 +98,7 @@ class ModelRuns:
     def __init__(self, env, pi, runs, episodes, seed, max_steps):
         from ..envs.environments import MDPEnv
 
-        self.runs = _checks.positive_int("runs", runs, allow_zero=False)
+        self.runs = _checks.positive_int("runs", runs)
         base, limit = env, None
         while base is not env.unwrapped:
             name = type(base).__name__

@@ -192,7 +192,7 @@ class TabularAgent:
             else _checks.unit_interval("lr", lr, open_low=True)
         )
         self.discount = _checks.unit_interval("discount", discount)
-        self.n_actions = _checks.positive_int("n_actions", n_actions, allow_zero=False)
+        self.n_actions = _checks.positive_int("n_actions", n_actions)
         self._finished = 0  # finished episodes: the schedule's clock
         self.epsilon = epsilon
         self.rng = np.random.default_rng(seed)
@@ -235,7 +235,7 @@ class TabularAgent:
 
     @episode.setter
     def episode(self, value: int) -> None:
-        self._finished = _checks.positive_int("episode", value)
+        self._finished = _checks.nonnegative_int("episode", value)
         self._epsilon = self._schedule(self._finished)
 
     # -- acting ---------------------------------------------------------------------

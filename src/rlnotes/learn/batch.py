@@ -39,7 +39,7 @@ def _transitions(episodes, n_states: int):
         raise TypeError("episodes must be a sequence of episodes (lists of steps)")
     if len(episodes) == 0:
         raise ValueError("episodes is empty; a batch needs at least one episode")
-    n_states = _checks.positive_int("n_states", n_states, allow_zero=False)
+    n_states = _checks.positive_int("n_states", n_states)
     s, r, s1, done, lengths = [], [], [], [], []
     for k, episode in enumerate(episodes):
         if len(episode) == 0:
@@ -258,8 +258,8 @@ def random_walk_batches(
     as state sequences (0 = L, 6 = R), so that the numbers can be checked against
     :func:`certainty_equivalence` and :func:`sample_means`.
     """
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
+    episodes = _checks.positive_int("episodes", episodes)
     rng = np.random.default_rng(seed)
     true = np.arange(1, 6) / 6
     counts = np.zeros((runs, 7, 7))  # N(s, s') over the batch

@@ -88,8 +88,8 @@ class TileCoder:
             )
         if np.any(high <= low):
             raise ValueError(f"need high > low, got low={low}, high={high}")
-        self.tiles = _checks.positive_int("tiles", tiles, allow_zero=False)
-        self.tilings = _checks.positive_int("tilings", tilings, allow_zero=False)
+        self.tiles = _checks.positive_int("tiles", tiles)
+        self.tilings = _checks.positive_int("tilings", tilings)
         self.low, self.high = low, high
         d = low.size
         odd = 2 * np.arange(d) + 1  # the displacement vector (1, 3, 5, ...)
@@ -144,7 +144,7 @@ def polynomial_features(s, order: int, n_states: int = 1000) -> np.ndarray:
     >>> polynomial_features([0, 500, 1000], 2).tolist()
     [[1.0, 0.0, 0.0], [1.0, 0.5, 0.25], [1.0, 1.0, 1.0]]
     """
-    order = _checks.positive_int("order", order)
+    order = _checks.nonnegative_int("order", order)
     return _unit(s, n_states)[..., None] ** np.arange(order + 1)
 
 
@@ -154,7 +154,7 @@ def fourier_features(s, order: int, n_states: int = 1000) -> np.ndarray:
     >>> fourier_features([0, 500], 2).round(6).tolist()
     [[1.0, 1.0, 1.0], [1.0, 0.0, -1.0]]
     """
-    order = _checks.positive_int("order", order)
+    order = _checks.nonnegative_int("order", order)
     return np.cos(np.pi * _unit(s, n_states)[..., None] * np.arange(order + 1))
 
 
@@ -165,7 +165,7 @@ def aggregation_features(s, groups: int, n_states: int = 1000) -> np.ndarray:
     >>> aggregation_features([0, 1, 100, 101, 1001], 10).argmax(axis=1).tolist()
     [0, 0, 0, 1, 0]
     """
-    groups = _checks.positive_int("groups", groups, allow_zero=False)
+    groups = _checks.positive_int("groups", groups)
     if n_states % groups:
         raise ValueError(f"groups must divide n_states={n_states}, got {groups}")
     s = np.asarray(s)
@@ -196,7 +196,7 @@ def on_policy_distribution(P, start) -> np.ndarray:
     S = P.shape[0]
     h = np.zeros(S)
     if np.ndim(start) == 0:
-        h[_checks.positive_int("start", start)] = 1.0
+        h[_checks.nonnegative_int("start", start)] = 1.0
     else:
         h = _checks.distribution("start", start, S)
     live = ~np.isclose(np.diag(P), 1.0)
@@ -260,7 +260,7 @@ def walk_paths(episodes: int, rng) -> tuple[np.ndarray, np.ndarray]:
     with the terminal state after the end, and ``T`` (episodes,), the lengths;
     ``L = T.max()``. ``paths[i, T[i]]`` is 0 or 1001.
     """
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    episodes = _checks.positive_int("episodes", episodes)
     s = np.full(episodes, WALK_START)
     columns, T = [s], np.zeros(episodes, dtype=np.int64)
     live = np.ones(episodes, dtype=bool)
@@ -296,7 +296,7 @@ def gradient_mc_aggregation(
     >>> bool(w[0] < -0.5 < 0.5 < w[-1]), int(visits[1:1001].sum() > 100_000)
     (True, 1)
     """
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    episodes = _checks.positive_int("episodes", episodes)
     alpha = _checks.unit_interval("alpha", alpha, open_low=True)
     width = WALK_STATES // _group_count(groups)
     rng = np.random.default_rng(seed)
@@ -313,7 +313,7 @@ def gradient_mc_aggregation(
         idx, s = idx[~done], s[~done]
     decay = (1.0 - alpha) ** counts
     w = np.zeros(groups)
-    marks = sorted(_checks.positive_int("snapshot", k) for k in snapshots)
+    marks = sorted(_checks.nonnegative_int("snapshot", k) for k in snapshots)
     out, k = np.zeros((len(marks), groups)), 0
     while k < len(marks) and marks[k] == 0:
         k += 1
@@ -326,7 +326,7 @@ def gradient_mc_aggregation(
 
 
 def _group_count(groups) -> int:
-    groups = _checks.positive_int("groups", groups, allow_zero=False)
+    groups = _checks.positive_int("groups", groups)
     if WALK_STATES % groups:
         raise ValueError(f"groups must divide {WALK_STATES}, got {groups}")
     return groups
@@ -344,7 +344,7 @@ def semi_gradient_td_aggregation(
     >>> bool(w[0] < -0.3 < 0.3 < w[-1])
     True
     """
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    episodes = _checks.positive_int("episodes", episodes)
     alpha = _checks.unit_interval("alpha", alpha, open_low=True)
     width = WALK_STATES // _group_count(groups)
     rng = np.random.default_rng(seed)
@@ -390,11 +390,11 @@ def n_step_td_sweep(
     >>> err.shape, bool((err > 0.2).all() and (err < 0.6).all())
     ((2, 1), True)
     """
-    ns = [_checks.positive_int("n", n, allow_zero=False) for n in ns]
+    ns = [_checks.positive_int("n", n) for n in ns]
     alphas = np.array([_checks.unit_interval("alpha", a) for a in alphas])
     v = _checks.real_array("v_true", v_true, (WALK_STATES + 2,))[1:-1]
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
+    episodes = _checks.positive_int("episodes", episodes)
     width = WALK_STATES // _group_count(groups)
     rng = np.random.default_rng(seed)
     paths, T = walk_paths(runs * episodes, rng)
@@ -500,10 +500,10 @@ def sarsa_mountain_car(
     alphas = np.array(
         [_checks.unit_interval("alpha", a, open_low=True) for a in alphas]
     )
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
-    marks = tuple(_checks.positive_int("snapshot", k) for k in snapshots)
-    max_steps = _checks.positive_int("max_steps", max_steps, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
+    episodes = _checks.positive_int("episodes", episodes)
+    marks = tuple(_checks.nonnegative_int("snapshot", k) for k in snapshots)
+    max_steps = _checks.positive_int("max_steps", max_steps)
     coder = TileCoder(MOUNTAIN_CAR_LOW, MOUNTAIN_CAR_HIGH, 8, tilings)
     rng = np.random.default_rng(seed)
     n, F = alphas.size * runs, coder.n_features
@@ -609,7 +609,7 @@ class LinearSarsaAgent:
         if not isinstance(coder, TileCoder):
             raise TypeError(f"coder must be a TileCoder, got {coder!r}")
         self.coder = coder
-        self.n_actions = _checks.positive_int("n_actions", n_actions, allow_zero=False)
+        self.n_actions = _checks.positive_int("n_actions", n_actions)
         self.lr = _checks.unit_interval("lr", lr, open_low=True)
         self.discount = _checks.unit_interval("discount", discount)
         self.epsilon = _checks.unit_interval("epsilon", epsilon)
@@ -689,7 +689,7 @@ def baird_td(
     >>> bool(np.abs(W[-1]).max() > 10 * np.abs(W[0]).max())
     True
     """
-    steps = _checks.positive_int("steps", steps)
+    steps = _checks.nonnegative_int("steps", steps)
     alpha = _checks.unit_interval("alpha", alpha, open_low=True)
     gamma = _checks.gamma_value(gamma)
     rng = np.random.default_rng(seed)
@@ -720,7 +720,7 @@ def baird_dp(
     >>> bool(np.linalg.norm(W[-1]) > np.linalg.norm(W[500]) > np.linalg.norm(W[0]))
     True
     """
-    sweeps = _checks.positive_int("sweeps", sweeps)
+    sweeps = _checks.nonnegative_int("sweeps", sweeps)
     alpha = _checks.unit_interval("alpha", alpha, open_low=True)
     gamma = _checks.gamma_value(gamma)
     X = baird_features()

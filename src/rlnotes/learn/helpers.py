@@ -35,7 +35,7 @@ class RandomAgent:
     uniformly at random over ``n_actions`` with its own seeded generator."""
 
     def __init__(self, n_actions: int, seed: int | None = None):
-        self.n_actions = _checks.positive_int("n_actions", n_actions, allow_zero=False)
+        self.n_actions = _checks.positive_int("n_actions", n_actions)
         self.rng = np.random.default_rng(seed)
 
     def predict(self, s) -> int:
@@ -63,7 +63,7 @@ class Discretizer:
         limits = _checks.real_array("limits", limits)
         if limits.ndim != 1 or limits.size == 0 or np.any(limits <= 0):
             raise ValueError(f"limits must be positive numbers, got {limits.tolist()}")
-        self.bins = _checks.positive_int("bins", bins, allow_zero=False)
+        self.bins = _checks.positive_int("bins", bins)
         self.limits = limits
         self.edges = [np.linspace(-x, x, self.bins + 1)[1:-1] for x in limits]
 
@@ -100,7 +100,7 @@ def sample_episodes(
     """
     if not callable(policy):
         raise TypeError("policy must be a callable policy(s, rng) -> action")
-    n = _checks.positive_int("n", n)
+    n = _checks.nonnegative_int("n", n)
     rng = np.random.default_rng(seed)
     run = OneRun(env, lambda s: policy(s, rng), seed, max_steps)
     return [list(run.steps(i == 0)) for i in range(n)]

@@ -32,7 +32,7 @@ def check_max_steps(max_steps) -> int | None:
     """``max_steps`` as an int >= 1, or ``None`` (no limit: the caller's choice)."""
     if max_steps is None:
         return None
-    return _checks.positive_int("max_steps", max_steps, allow_zero=False)
+    return _checks.positive_int("max_steps", max_steps)
 
 
 def warn_truncated(
@@ -149,7 +149,7 @@ def run_episodes(
     """
     import pandas as pd  # deferred: ``import rlnotes`` stays fast
 
-    episodes = _checks.positive_int("episodes", episodes)
+    episodes = _checks.nonnegative_int("episodes", episodes)
     max_steps = check_max_steps(max_steps)
     if not callable(getattr(agent, "predict", None)) or not callable(
         getattr(agent, "learn", None)

@@ -82,7 +82,7 @@ def prediction_run(
     (``runs=None``, one run) or ``runs`` runs sampled from its model. ``need_alpha``:
     the method
     has no sample-mean form, so ``alpha=None`` is refused."""
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+    episodes = _checks.positive_int("episodes", episodes)
     gamma = _checks.gamma_value(gamma)
     if alpha is None and need_alpha:
         raise TypeError("alpha must be a real number in (0, 1], got None")

@@ -63,7 +63,7 @@ def importance_ratios(pi, b, episode, state, action, n_episodes: int) -> np.ndar
             f"b does not cover pi: b[{s}, {a}] = 0 but pi[{s}, {a}] > 0 "
             "(off-policy learning needs b > 0 wherever pi > 0)"
         )
-    n_episodes = _checks.positive_int("n_episodes", n_episodes, allow_zero=False)
+    n_episodes = _checks.positive_int("n_episodes", n_episodes)
     episode, state, action = (
         np.asarray(x, dtype=int) for x in (episode, state, action)
     )
@@ -178,9 +178,9 @@ def behaviour_streams(
     if not isinstance(mdp, MDP):
         raise TypeError(f"mdp must be an rlnotes MDP, got {type(mdp).__name__}")
     b = check_policy(mdp, b)
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
-    start = _checks.positive_int("start", start)
+    runs = _checks.positive_int("runs", runs)
+    episodes = _checks.positive_int("episodes", episodes)
+    start = _checks.nonnegative_int("start", start)
     if start >= mdp.n_states or mdp.terminal[start]:
         raise ValueError(f"start must be a non-terminal state index, got {start}")
     rng = np.random.default_rng(seed)
@@ -229,7 +229,7 @@ def _prepare(mdp, streams, target, n, alpha, Q0):
         raise TypeError(f"mdp must be an rlnotes MDP, got {type(mdp).__name__}")
     if not isinstance(streams, Streams):
         raise TypeError(f"streams must be Streams, got {type(streams).__name__}")
-    n = _checks.positive_int("n", n, allow_zero=False)
+    n = _checks.positive_int("n", n)
     rows = streams.s.shape[0]
     alpha = np.broadcast_to(_checks.real_array("alpha", alpha), (rows,)).astype(float)
     if ((alpha <= 0) | (alpha > 1)).any():

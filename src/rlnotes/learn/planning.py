@@ -70,7 +70,7 @@ class DynaQAgent(QLearningAgent):
 
     def __init__(self, lr, discount, *, planning_steps: int = 5, **kwargs):
         super().__init__(lr, discount, **kwargs)
-        self.planning_steps = _checks.positive_int("planning_steps", planning_steps)
+        self.planning_steps = _checks.nonnegative_int("planning_steps", planning_steps)
         self.model: dict = {}  # (s, a) -> (r, s1, t), the last outcome seen
         self._seen: list = []  # states with a model entry, in order of first visit
         self._tried: dict = {}  # state -> actions tried there (model keys)
@@ -104,7 +104,7 @@ class DynaQAgent(QLearningAgent):
 
     def plan(self, n: int) -> None:
         """``n`` planning updates on transitions sampled from the model."""
-        n = _checks.positive_int("n", n)
+        n = _checks.nonnegative_int("n", n)
         if not self.model:
             return
         for u, v in self.rng.random((n, 2)).tolist():
@@ -213,7 +213,7 @@ class PrioritizedSweepingAgent(DynaQAgent):
 
     def plan(self, n: int) -> None:
         """Up to ``n`` updates in priority order (fewer if the queue empties)."""
-        n = _checks.positive_int("n", n)
+        n = _checks.nonnegative_int("n", n)
         done = 0
         while done < n and self._queue:
             minus_p, _, s, a = heapq.heappop(self._queue)
@@ -247,7 +247,7 @@ def greedy_path_length(Q, mdp: GridMDP, start=None, limit: int | None = None) ->
     nxt, _, terminal = _deterministic(mdp)
     start = mdp.layout.start if start is None else state_key(start)
     s = mdp.index(start)
-    limit = mdp.n_states if limit is None else _checks.positive_int("limit", limit)
+    limit = mdp.n_states if limit is None else _checks.nonnegative_int("limit", limit)
     if isinstance(Q, np.ndarray):
         Q = _checks.real_array("Q", Q, (mdp.n_states, mdp.n_actions))
         row = Q.__getitem__
@@ -278,7 +278,7 @@ def updates_until_optimal(
     best = greedy_path_length(value_iteration(mdp).Q, mdp)
     nxt, rew, terminal = _deterministic(mdp)
     start = mdp.index(mdp.layout.start)
-    max_episodes = _checks.positive_int("max_episodes", max_episodes, False)
+    max_episodes = _checks.positive_int("max_episodes", max_episodes)
     states = mdp.states
     for _ in range(max_episodes):
         s = start
@@ -401,8 +401,8 @@ def dyna_q_runs(
     ((4, 5), True)
     """
     mazes = _mazes(maze)
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    n = _checks.positive_int("planning_steps", planning_steps)
+    runs = _checks.positive_int("runs", runs)
+    n = _checks.nonnegative_int("planning_steps", planning_steps)
     kappa = _checks.finite_real("kappa", kappa)
     if kappa < 0:
         raise ValueError(f"kappa must be >= 0, got {kappa}")
@@ -439,10 +439,10 @@ def _run_rows(
     if (episodes is None) == (steps is None):
         raise ValueError("give exactly one of episodes and steps")
     if episodes is not None:
-        episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
+        episodes = _checks.positive_int("episodes", episodes)
     else:
-        steps = _checks.positive_int("steps", steps, allow_zero=False)
-    change_at = [_checks.positive_int("change_at", c) for c in change_at]
+        steps = _checks.positive_int("steps", steps)
+    change_at = [_checks.nonnegative_int("change_at", c) for c in change_at]
     if len(change_at) != len(mazes) - 1 or change_at != sorted(change_at):
         raise ValueError(
             f"change_at must be {len(mazes) - 1} increasing steps, one per change "
@@ -450,7 +450,7 @@ def _run_rows(
         )
     alpha = _checks.unit_interval("alpha", alpha, open_low=True)
     epsilon = _checks.unit_interval("epsilon", epsilon)
-    max_steps = _checks.positive_int("max_steps", max_steps, allow_zero=False)
+    max_steps = _checks.positive_int("max_steps", max_steps)
     gamma = mazes[0].gamma
     runs = len(n_row)
     order = np.argsort(-n_row, kind="stable")  # most planning first: see below
@@ -564,8 +564,8 @@ def figure_8_2(
     """
     from ..envs.examples import dyna_maze
 
-    ns = [_checks.positive_int("planning_steps", n) for n in planning_steps]
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
+    ns = [_checks.nonnegative_int("planning_steps", n) for n in planning_steps]
+    runs = _checks.positive_int("runs", runs)
     out = _run_rows(
         (dyna_maze(),),
         np.repeat(ns, runs),
@@ -583,8 +583,8 @@ def figure_8_2(
 
 def _changing_figure(mazes, runs, steps, change, planning_steps, kappa, alpha, seed):
     """Dyna-Q (the first ``runs`` rows) and Dyna-Q+ (the others) in one loop."""
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    n = _checks.positive_int("planning_steps", planning_steps)
+    runs = _checks.positive_int("runs", runs)
+    n = _checks.nonnegative_int("planning_steps", planning_steps)
     kappa = _checks.positive_real("kappa", kappa)
     out = _run_rows(
         mazes,

@@ -98,15 +98,15 @@ def control_runs(
         raise TypeError(f"mdp must be an rlnotes MDP, got {type(mdp).__name__}")
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    episodes = _checks.positive_int("episodes", episodes, allow_zero=False)
-    max_steps = _checks.positive_int("max_steps", max_steps, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
+    episodes = _checks.positive_int("episodes", episodes)
+    max_steps = _checks.positive_int("max_steps", max_steps)
     alpha = np.broadcast_to(_checks.real_array("alpha", alpha), (runs,))
     if not ((alpha > 0) & (alpha <= 1)).all():
         raise ValueError("alpha must lie in (0, 1] (a number or one per run)")
     epsilon = _checks.unit_interval("epsilon", epsilon)
     S, A = mdp.n_states, mdp.n_actions
-    start = _checks.positive_int("start", start)
+    start = _checks.nonnegative_int("start", start)
     if start >= S or mdp.terminal[start]:
         raise ValueError(f"start must be a non-terminal state index, got {start}")
     std = np.broadcast_to(_checks.real_array("reward_std", reward_std), (S, A))

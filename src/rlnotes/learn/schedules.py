@@ -51,9 +51,7 @@ class LinearDecay:
     def __post_init__(self):
         object.__setattr__(self, "start", _probability("start", self.start))
         object.__setattr__(self, "end", _probability("end", self.end))
-        object.__setattr__(
-            self, "steps", _checks.positive_int("steps", self.steps, allow_zero=False)
-        )
+        object.__setattr__(self, "steps", _checks.positive_int("steps", self.steps))
 
     def __call__(self, episode: int) -> float:
         fraction = min(episode / self.steps, 1.0)

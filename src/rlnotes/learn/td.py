@@ -171,7 +171,7 @@ def n_step_td_prediction(
     >>> bool(abs(V[1:6] - [1/6, 2/6, 3/6, 4/6, 5/6]).max() < 0.2)
     True
     """
-    n = _checks.positive_int("n", n, allow_zero=False)
+    n = _checks.positive_int("n", n)
     args = alpha, gamma, seed, V0, max_steps
     name, learn = "n_step_td_prediction", partial(_n_step, n=n)
     return _predict(name, learn, env, policy, episodes, args, history, runs)

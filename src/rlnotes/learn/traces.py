@@ -42,8 +42,8 @@ def walk_episodes(runs: int, n_states: int = 19, seed=None) -> np.ndarray:
     starting in the middle; each step goes left or right with probability 1/2.
     After an episode has ended its row repeats the terminal state.
     """
-    runs = _checks.positive_int("runs", runs, allow_zero=False)
-    n = _checks.positive_int("n_states", n_states, allow_zero=False)
+    runs = _checks.positive_int("runs", runs)
+    n = _checks.positive_int("n_states", n_states)
     rng = np.random.default_rng(seed)
     s = np.full(runs, (n + 1) // 2)
     path = [s.copy()]
@@ -279,7 +279,7 @@ def episode_traces(agent, env, seed: int | None = None, max_steps: int = 10_000)
     for name in ("E", "trace", "learn", "predict"):
         if not hasattr(agent, name):
             raise TypeError(f"agent must be a SarsaLambdaAgent; it has no {name!r}")
-    max_steps = _checks.positive_int("max_steps", max_steps, allow_zero=False)
+    max_steps = _checks.positive_int("max_steps", max_steps)
     s, _ = env.reset(seed=seed)
     for step in range(1, max_steps + 1):
         a = agent.predict(s)

@@ -256,7 +256,7 @@ def policy_iteration(mdp: MDP, policy=None, max_iterations: int = 1000) -> DPRes
     """
     mdp = _mdp(mdp)
     pi = uniform_policy(mdp) if policy is None else check_policy(mdp, policy)
-    max_iterations = _checks.positive_int("max_iterations", max_iterations, False)
+    max_iterations = _checks.positive_int("max_iterations", max_iterations)
     V = None
     for iteration in range(1, max_iterations + 1):
         V = _evaluate(mdp, pi, V)
@@ -450,9 +450,9 @@ def modified_policy_iteration(
     (5, array([-2., -3., -2., -1.]))
     """
     mdp = _mdp(mdp)
-    k = _checks.positive_int("k", k)
+    k = _checks.nonnegative_int("k", k)
     threshold = _threshold(mdp, theta, epsilon)
-    max_iterations = _checks.positive_int("max_iterations", max_iterations, False)
+    max_iterations = _checks.positive_int("max_iterations", max_iterations)
     _check_undiscounted(mdp)
     S, A, gamma = mdp.n_states, mdp.n_actions, mdp.gamma
     V = np.zeros(S)

@@ -226,7 +226,7 @@ class MarkovChain(_Labelled):
         ``steps + 1`` labels). With ``stop_at_absorbing`` the walk ends on entering an
         absorbing state, which is how episodes of the student chain end in Sleep.
         """
-        steps = _checks.positive_int("steps", steps)
+        steps = _checks.nonnegative_int("steps", steps)
         rng = _rng(seed)
         s = self.index(start)
         absorbing = self.absorbing().tolist()
@@ -258,7 +258,7 @@ class MarkovChain(_Labelled):
 
         ``start`` is a state label or a probability vector over the states.
         """
-        k = _checks.positive_int("k", k)
+        k = _checks.nonnegative_int("k", k)
         mu = self.start_distribution(start)
         return mu @ np.linalg.matrix_power(self.P, k)
 
@@ -341,7 +341,7 @@ def converge(sweeps: Iterator[np.ndarray], V, theta, max_sweeps):
     """
     theta = _checks.positive_real("theta", theta)
     if max_sweeps is not None:
-        k = _checks.positive_int("max_sweeps", max_sweeps)
+        k = _checks.nonnegative_int("max_sweeps", max_sweeps)
         for V_k in itertools.islice(sweeps, k):
             V = V_k
         return V, k

@@ -87,7 +87,7 @@ def learning_curve(
         ``"std"`` (mean +- one standard deviation over runs), ``"minmax"`` or
         ``None``; no band for a single run.
     """
-    window = _checks.positive_int("window", window, allow_zero=False)
+    window = _checks.positive_int("window", window)
     if band not in ("std", "minmax", None):
         raise ValueError(f"band must be 'std', 'minmax' or None, got {band!r}")
     ax = _axes(ax)
@@ -131,8 +131,8 @@ def _shape(shape, states) -> tuple[int, int]:
         if len(shape) != 2:
             raise ValueError(f"shape must be (n_rows, n_cols), got {shape!r}")
         return (
-            _checks.positive_int("n_rows", shape[0], allow_zero=False),
-            _checks.positive_int("n_cols", shape[1], allow_zero=False),
+            _checks.positive_int("n_rows", shape[0]),
+            _checks.positive_int("n_cols", shape[1]),
         )
     cells = [s for s in states if isinstance(s, tuple) and len(s) == 2]
     if not cells or len(cells) != len(states):
@@ -419,7 +419,7 @@ def bandit_curves(results, *, ax=None, window: int = 1):
     """
     from ..games.bandits import BanditResult
 
-    window = _checks.positive_int("window", window, allow_zero=False)
+    window = _checks.positive_int("window", window)
     _mapping_of("results", results, BanditResult)
     steps = {len(r.average_reward) for r in results.values()}
     if len(steps) > 1:
