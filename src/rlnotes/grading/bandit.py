@@ -34,7 +34,7 @@ from math import sqrt
 
 import numpy as np
 
-from .functions import BadResult, Outcome, Project, vector
+from .functions import BadResult, Outcome, Project, outcome, vector
 from .sandbox import SubmissionError
 
 __all__ = [
@@ -280,18 +280,12 @@ def track(objects, seed: int = SEED) -> dict[str, float]:
     return {name[alpha]: hits[alpha] / (RUNS * LAST) for alpha in keys}
 
 
-def _outcome(name, failed, detail) -> Outcome:
-    notes = tuple(failed[:3]) + ((f"... and {len(failed) - 3} more",)
-                                 if len(failed) > 3 else ())  # fmt: skip
-    return Outcome(name, not failed, detail, notes)
-
-
 def criteria(objects) -> Iterator[Outcome]:
     """*rules*, *greedy*, *exploration*, then *tracking*."""
     rng = np.random.default_rng(SEED)
     for alpha in (None, *ALPHAS):
         failed = _rules(objects, alpha, rng)
-        yield _outcome(
+        yield outcome(
             "rule 1/N(a)" if alpha is None else f"rule alpha={alpha:g}",
             failed,
             f"{AGENTS - len(failed)} of {AGENTS} agents: Q after each of {LEARNS} "
@@ -299,9 +293,9 @@ def criteria(objects) -> Iterator[Outcome]:
             " gives it",
         )
     greedy, explore = _greedy_and_exploration(objects, rng)
-    yield _outcome("greedy", greedy, "epsilon 0: act() is the arm of the largest Q")
+    yield outcome("greedy", greedy, "epsilon 0: act() is the arm of the largest Q")
     low, high = EXPLORE_SHARE
-    yield _outcome(
+    yield outcome(
         "exploration",
         explore,
         f"epsilon 1: every arm equally often; epsilon {EPSILON:g}: {low:.1%} to "

@@ -35,6 +35,7 @@ __all__ = [
     "Project",
     "answer_vector",
     "grade",
+    "outcome",
     "vector",
 ]
 
@@ -171,6 +172,21 @@ class Project:
     #: 20 s per call: 10x the slowest correct submission's slowest call on a
     #: loaded machine (benchmarks/grade_projects.md)
     limits: Limits = Limits(total=60.0, call=20.0)
+
+
+def outcome(name: str, failed: list[str], detail: str) -> Outcome:
+    """The :class:`Outcome` of a criterion checked on several cases: passed if no
+    message is in ``failed``; the first three messages become its notes.
+
+    Examples
+    --------
+    >>> outcome("rule", ["a", "b", "c", "d"], "4 cases").notes
+    ('a', 'b', 'c', '... and 1 more')
+    """
+    notes = tuple(failed[:3])
+    if len(failed) > 3:
+        notes += (f"... and {len(failed) - 3} more",)
+    return Outcome(name, not failed, detail, notes)
 
 
 def vector(x, digits: int = 4, shown: int = 6) -> str:
