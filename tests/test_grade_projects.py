@@ -16,8 +16,18 @@ import numpy as np
 import pytest
 
 from rlnotes import grade, q_from_v
-from rlnotes.grading import bandit, functions, gambler, mc_visits, mrp_values
+from rlnotes.examples import random_walk
+from rlnotes.grading import (
+    bandit,
+    functions,
+    gambler,
+    mc_visits,
+    mrp_values,
+    nstep_sarsa,
+)
 from rlnotes.grading.sandbox import Limits
+from rlnotes.offpolicy import behaviour_streams, n_step_sarsa
+from rlnotes.policies import uniform_policy
 
 SUBMISSIONS = Path(__file__).parent / "submissions"
 #: A hanging submission is stopped after 3 s; every other one gets its project's
@@ -191,6 +201,46 @@ EXPECTED = {
         }),
         "hangs.py": (False, {
             "runs": "step 1: learn, then act: no answer within 3 s",
+        }),
+    },
+    "nstep-sarsa": {
+        "pure_python.py": (True, {}),
+        "numpy_agent.py": (True, {}),
+        "one_step.py": (False, {
+            "n-step return": "it matches one-step SARSA: is n used?",
+            "flush": "it matches one-step SARSA: is n used?",
+            "speed": "episodes 2-6 took 8",
+        }),
+        "off_by_one.py": (False, {
+            "one-step": "it matches n + 1 rewards before the bootstrap: off by one",
+            "n-step return": "expected Q[2][2] = -0.0805, got 0.0000: it matches n + 1",
+            "flush": "off by one in n?",
+        }),
+        "no_flush.py": (False, {
+            "flush": "learn(1, 1, -1.01, 0, True), the last of its episode: expected "
+            "Q[1][1] = -0.4040, got 0.0000: it matches no flush at the end",
+            "speed": "took 2",
+        }),
+        "bootstrap_terminal.py": (False, {
+            "one-step": "it matches a bootstrap from Q(S_T, .) at the end",
+            "flush": "after t=True nothing follows",
+        }),
+        "gamma_once.py": (False, {
+            "n-step return": "it matches gamma (not gamma^n) on the bootstrap",
+            "flush": "it matches gamma (not gamma^n) on the bootstrap",
+        }),
+        "undiscounted.py": (False, {
+            "n-step return": "it matches rewards summed without discount",
+            "flush": "it matches rewards summed without discount",
+        }),
+        "draw_twice.py": (False, {
+            "one-step": "it matches a bootstrap from Q(0, 0), but predict(0) "
+            "returned 1: draw A_(t+1) once",
+            "n-step return": "draw A_(t+1) once, and take it",
+            "flush": "draw A_(t+1) once, and take it",
+        }),
+        "hangs.py": (False, {
+            "runs": "learn, predict, Q: no answer within 3 s",
         }),
     },
 }  # fmt: skip
@@ -390,3 +440,40 @@ def test_first_visit_is_unbiased_on_the_graders_own_episodes():
     for k in (1, 2, 7):
         episode = [[0, 1.0, 0]] * (k - 1) + [[0, 1.0, 1]]
         assert mc_visits.expected([episode], 2, 1.0, False)[0] == (k + 1) / 2
+
+
+def test_the_nstep_graders_replay_is_the_packages_n_step_sarsa():
+    """The grader's own replay of n-step SARSA (the expected Q of its rule
+    checks) ends where rlnotes.offpolicy.n_step_sarsa, on-policy, ends on the
+    same episodes of the random walk; and the replay's mistakes differ from it."""
+    walk = random_walk()
+    b = uniform_policy(walk)
+    streams = behaviour_streams(walk, b, 1, 15, start=3, seed=4)
+    s, a, r, s1, done, length = (x[0] for x in streams.astuple())
+    steps = [
+        (int(s[i]), int(a[i]), float(r[i]), int(s1[i]), bool(done[i]),
+         None if done[i] else int(a[i + 1]))
+        for i in range(int(length))
+    ]  # fmt: skip
+    shape = (walk.n_states, walk.n_actions)
+    for n, lr in ((1, 0.5), (2, 0.3), (4, 0.2)):
+        ours = nstep_sarsa.replay(steps, n, lr, walk.gamma, shape=shape)[-1]
+        package = n_step_sarsa(walk, streams, b, b, n, lr)[0]
+        np.testing.assert_allclose(ours, package, atol=1e-12)
+        for mistake in ("n + 1", "no flush", "one-step") if n > 1 else ("n + 1",):
+            wrong = nstep_sarsa.replay(steps, n, lr, walk.gamma, mistake, shape=shape)
+            assert np.abs(wrong[-1] - package).max() > 1e-3
+
+
+def test_the_nstep_grader_measures_locally_what_it_measures_in_the_sandbox():
+    """benchmarks/grade_nstep.py calibrates with LocalObjects: the same agents,
+    seeded alike, give the speed the sandboxed grader reports."""
+    path = SUBMISSIONS / "nstep-sarsa" / "pure_python.py"
+    report = functions.grade(grade.PROJECTS["nstep-sarsa"], path)
+    found = {c.name: c.detail for c in report.criteria}
+    spec = importlib.util.spec_from_file_location("pure_python", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    speed = nstep_sarsa.corridor_speed(functions.LocalObjects(module.NStepSarsa))
+    assert f"took {speed:.1f} steps on average" in found["speed"]
+    assert speed <= nstep_sarsa.SPEED

@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .grading import bandit, functions, gambler, mc_visits, mrp_values
+from .grading import bandit, functions, gambler, mc_visits, mrp_values, nstep_sarsa
 from .grading.assignment import AGENTS, NEED, SEEDS, grade
 from .grading.behaviour import SAFE_EDGE
 from .grading.report import Criterion, Report
@@ -27,7 +27,13 @@ __all__ = ["PROJECTS", "Criterion", "Report", "grade", "main"]
 #: The graded projects besides chapter 8's: ``python -m rlnotes.grade NAME file.py``.
 PROJECTS = {
     p.name: p
-    for p in [mrp_values.PROJECT, gambler.PROJECT, mc_visits.PROJECT, bandit.PROJECT]
+    for p in [
+        mrp_values.PROJECT,
+        gambler.PROJECT,
+        mc_visits.PROJECT,
+        nstep_sarsa.PROJECT,
+        bandit.PROJECT,
+    ]
 }
 
 CONTRACT = f"""\
