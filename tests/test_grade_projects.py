@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import rlnotes as rl
 from rlnotes import grade, q_from_v
-from rlnotes.examples import random_walk
 from rlnotes.grading import (
     bandit,
     functions,
@@ -26,8 +26,6 @@ from rlnotes.grading import (
     nstep_sarsa,
 )
 from rlnotes.grading.sandbox import Limits
-from rlnotes.offpolicy import behaviour_streams, n_step_sarsa
-from rlnotes.policies import uniform_policy
 
 SUBMISSIONS = Path(__file__).parent / "submissions"
 #: A hanging submission is stopped after 3 s; every other one gets its project's
@@ -446,9 +444,9 @@ def test_the_nstep_graders_replay_is_the_packages_n_step_sarsa():
     """The grader's own replay of n-step SARSA (the expected Q of its rule
     checks) ends where rlnotes.offpolicy.n_step_sarsa, on-policy, ends on the
     same episodes of the random walk; and the replay's mistakes differ from it."""
-    walk = random_walk()
-    b = uniform_policy(walk)
-    streams = behaviour_streams(walk, b, 1, 15, start=3, seed=4)
+    walk = rl.examples.random_walk()
+    b = rl.uniform_policy(walk)
+    streams = rl.offpolicy.behaviour_streams(walk, b, 1, 15, start=3, seed=4)
     s, a, r, s1, done, length = (x[0] for x in streams.astuple())
     steps = [
         (int(s[i]), int(a[i]), float(r[i]), int(s1[i]), bool(done[i]),
@@ -458,7 +456,7 @@ def test_the_nstep_graders_replay_is_the_packages_n_step_sarsa():
     shape = (walk.n_states, walk.n_actions)
     for n, lr in ((1, 0.5), (2, 0.3), (4, 0.2)):
         ours = nstep_sarsa.replay(steps, n, lr, walk.gamma, shape=shape)[-1]
-        package = n_step_sarsa(walk, streams, b, b, n, lr)[0]
+        package = rl.offpolicy.n_step_sarsa(walk, streams, b, b, n, lr)[0]
         np.testing.assert_allclose(ours, package, atol=1e-12)
         for mistake in ("n + 1", "no flush", "one-step") if n > 1 else ("n + 1",):
             wrong = nstep_sarsa.replay(steps, n, lr, walk.gamma, mistake, shape=shape)
