@@ -344,3 +344,21 @@ def test_on_policy_mc_control_epsilon_greedy_and_glie():
         bj.mc_control(10, epsilon="1/k")
     with pytest.raises(ValueError):
         bj.mc_control(10, epsilon=1.5)
+
+
+@pytest.mark.parametrize(
+    "control",
+    [
+        lambda: bj.mc_es(4000, seed=0, checkpoints=[1000]),
+        lambda: bj.mc_control(4000, seed=0, checkpoints=[1000]),
+        lambda: bj.off_policy_mc_control(4000, seed=0, checkpoints=[1000]),
+    ],
+    ids=["mc_es", "mc_control", "off_policy_mc_control"],
+)
+def test_a_checkpoint_keeps_its_own_counts(control):
+    # The counts recorded at episode 1000 are those of then, not a view that later
+    # batches go on filling (each episode adds at least one visit or weight).
+    out = control()
+    early, late = out[1000][2], out[4000][2]
+    assert early.sum() < late.sum()
+    assert np.all(early <= late)

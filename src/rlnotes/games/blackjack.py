@@ -295,7 +295,7 @@ def _greedy(total, N, pi, out, mark) -> np.ndarray:
         out[mark] = (
             Q.reshape(SHAPE + (2,)),
             pi.reshape(SHAPE).copy(),
-            N.reshape(SHAPE + (2,)),
+            N.reshape(SHAPE + (2,)).copy(),
         )
     return pi
 
