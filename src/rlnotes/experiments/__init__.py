@@ -25,56 +25,17 @@ Every driver is also a name of this package: ``rl.experiments.figure_2_2(...)``.
 ([0.0, 0.01, 0.1], (20,))
 """
 
-from .bandits import (
-    ParameterStudy,
-    exercise_2_5,
-    figure_2_2,
-    figure_2_3,
-    figure_2_4,
-    figure_2_5,
-    figure_2_6,
-)
-from .control import (
-    FIGURE_6_3_METHODS,
-    FIGURE_7_4_MAP,
-    NStepEpisode,
-    cliff_walking,
-    figure_6_3,
-    figure_7_4,
-)
-from .offpolicy import (
-    ISRuns,
-    example_5_4_value,
-    example_5_5_returns,
-    figure_5_3,
-    figure_5_4,
-    off_policy_study,
-)
-from .prediction import example_6_2
-from .traces import figure_7_2_sweep, figure_12_3, figure_12_6
+from . import bandits, control, offpolicy, prediction, traces
+from .bandits import *  # noqa: F403  (every driver is a name of the package)
+from .control import *  # noqa: F403
+from .offpolicy import *  # noqa: F403
+from .prediction import *  # noqa: F403
+from .traces import *  # noqa: F403
 
 __all__ = [
-    "FIGURE_6_3_METHODS",
-    "FIGURE_7_4_MAP",
-    "NStepEpisode",
-    "cliff_walking",
-    "figure_6_3",
-    "figure_7_4",
-    "ISRuns",
-    "ParameterStudy",
-    "example_5_4_value",
-    "example_5_5_returns",
-    "example_6_2",
-    "exercise_2_5",
-    "figure_12_3",
-    "figure_12_6",
-    "figure_2_2",
-    "figure_2_3",
-    "figure_2_4",
-    "figure_2_5",
-    "figure_2_6",
-    "figure_5_3",
-    "figure_5_4",
-    "figure_7_2_sweep",
-    "off_policy_study",
+    *bandits.__all__,
+    *control.__all__,
+    *offpolicy.__all__,
+    *prediction.__all__,
+    *traces.__all__,
 ]
