@@ -20,7 +20,7 @@ exclude_patterns:
   - tests/**
   - src/**
   - .ci/**
-  - scripts/**
+  - tools/**
   - templates/**
 
 # Notebooks are stored with their outputs (refresh them with `make execute`);
@@ -47,7 +47,7 @@ repository:
   branch: main
 
 html:
-  favicon: scripts/book_assets/favicon.svg
+  favicon: tools/book_assets/favicon.svg
   use_repository_button: true
   use_issues_button: true
   use_edit_page_button: false
@@ -67,13 +67,13 @@ sphinx:
     - sphinx_exercise
   # Offline book: local MathJax, no remote assets, chapter -> deck links.
   local_extensions:
-    sphinx_offline: scripts
+    tools.sphinx_offline: .
   config:
     # MathJax 3 from _static (pinned in package-lock.json, copied by
-    # scripts/web_assets.py), not from a CDN.
+    # tools/web_assets.py), not from a CDN.
     mathjax_path: mathjax/tex-mml-chtml.js
     # Contract 1: chapters numbered by their file prefix (00 -> 0, see
-    # scripts/sphinx_offline.py), and equations, figures, tables, exercises and
+    # tools/sphinx_offline.py), and equations, figures, tables, exercises and
     # proofs numbered per chapter: (5.3), Figure 5.1, Exercise 5.2.
     numfig: true
     math_numfig: true
@@ -89,10 +89,10 @@ sphinx:
     html_use_index: false
     bibtex_reference_style: author_year
     # One place for the book's LaTeX macros, one per symbol, used by every
-    # notebook and page and (through scripts/slides.py) by the decks. Each
+    # notebook and page and (through tools/slides.py) by the decks. Each
     # expands to exactly what the chapters wrote before, so nothing renders
-    # differently. `scripts/macros.py --check` (run by `make lint` through
-    # scripts/nbcheck.py) flags a spelled-out form; `--fix` rewrites it.
+    # differently. `tools/macros.py --check` (run by `make lint` through
+    # tools/nbcheck.py) flags a spelled-out form; `--fix` rewrites it.
     # book/notation.md lists them (tests/test_macros.py keeps it in step).
     # \P and \S redefine TeX's pilcrow and section sign (never used in math).
     mathjax3_config:

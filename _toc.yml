@@ -3,7 +3,7 @@
 format: jb-book
 root: book/index
 # Chapters and their sections are numbered (chapter 5, section 5.2); the
-# chapter number is the file prefix (scripts/sphinx_offline.py), and pages
+# chapter number is the file prefix (tools/sphinx_offline.py), and pages
 # without one (references) stay unnumbered.
 options:
   numbered: 2

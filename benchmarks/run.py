@@ -265,9 +265,9 @@ def run_mdp_cases(repeats: int, quick: bool) -> list[dict]:
     return table
 
 
+# Run with cwd=HERE: ``python -c`` puts the working directory first on sys.path.
 GRID_SCRIPT = """
-import resource, sys, time
-sys.path.insert(0, {here!r})
+import resource, time
 from run import open_grid, TOL
 import rlnotes as rl
 t = time.perf_counter()
@@ -288,7 +288,8 @@ def run_grid_cases(repeats: int, quick: bool) -> list[dict]:
         samples = []
         for _ in range(repeats):
             out = subprocess.run(
-                [sys.executable, "-c", GRID_SCRIPT.format(here=str(HERE), n=n)],
+                [sys.executable, "-c", GRID_SCRIPT.format(n=n)],
+                cwd=HERE,
                 capture_output=True,
                 text=True,
                 check=True,

@@ -2,7 +2,7 @@
 # Andersen, as one deck: _build/html/slides/lecture.slides.html.
 #
 # Each part lists, in the seed's order, the labels of slides written in the
-# chapters; scripts/slides.py copies them (with their speaker notes, the book's
+# chapters; tools/slides.py copies them (with their speaker notes, the book's
 # text) and a "Book:" link to the section each one summarises. Nothing here is
 # a copy of a slide. Where the seed has a slip, the chapter's slide shows it
 # fixed and links the errata page. The seed numbers two parts "Part 3"; here

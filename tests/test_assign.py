@@ -2,18 +2,15 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import nbformat
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
+from tools import slides, toc
+from tools.sphinx_offline import chapter_number
 
-import slides  # noqa: E402
-import toc  # noqa: E402
-from sphinx_offline import chapter_number  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 PAGES = ["book/notation", "book/glossary", "book/errata"]
 

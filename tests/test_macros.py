@@ -1,18 +1,16 @@
-"""scripts/macros.py: one MathJax macro per symbol, written the same everywhere."""
+"""tools/macros.py: one MathJax macro per symbol, written the same everywhere."""
 
 from __future__ import annotations
 
 import re
-import sys
 from pathlib import Path
 
 import nbformat
 import pytest
 
+from tools import macros, nbcheck
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-import macros  # noqa: E402  (scripts/macros.py)
-import nbcheck  # noqa: E402
 
 CONFIG = macros.config_macros()
 BOOK = sorted((ROOT / "book").glob("*.ipynb")) + sorted((ROOT / "book").glob("*.md"))

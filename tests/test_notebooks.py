@@ -10,11 +10,9 @@ import nbformat
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
+from tools import execute, nbcheck
 
-import execute  # noqa: E402  (scripts/execute.py)
-import nbcheck  # noqa: E402  (scripts/nbcheck.py)
+ROOT = Path(__file__).resolve().parents[1]
 
 SOURCE = ROOT / "book" / "01_markov_processes.ipynb"
 

@@ -1,5 +1,5 @@
 """``make portable``: the environment it runs the tests in really reduces numpy's
-SIMD dispatch (scripts/portable.py), so the stage cannot pass by doing nothing."""
+SIMD dispatch (tools/portable.py), so the stage cannot pass by doing nothing."""
 
 import os
 import subprocess
@@ -8,19 +8,18 @@ from pathlib import Path
 
 import pytest
 
+from tools import portable
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
 
-import portable  # noqa: E402  (scripts/portable.py)
-
-SCRIPT = str(ROOT / "scripts" / "portable.py")
 NAMES = ("NPY_DISABLE_CPU_FEATURES", "GLIBC_TUNABLES")
 
 
 def check(env: dict) -> subprocess.CompletedProcess:
     clean = {k: v for k, v in os.environ.items() if k not in NAMES}
     return subprocess.run(
-        [sys.executable, SCRIPT, "--check"],
+        [sys.executable, "-m", "tools.portable", "--check"],
+        cwd=ROOT,
         env={**clean, **env},
         capture_output=True,
         text=True,

@@ -1,4 +1,4 @@
-"""The deck cutter (scripts/slides.py) and the slide rules, on small made-up pages.
+"""The deck cutter (tools/slides.py) and the slide rules, on small made-up pages.
 
 Each rule of issue 17 has a planted fault here: a deck that keeps every rule
 passes, and the same deck with one fault fails with a message naming it.
@@ -6,14 +6,9 @@ passes, and the same deck with one fault fails with a message naming it.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))
-
-import slides  # noqa: E402
+from tools import slides
 
 IMG = '<img alt="a plot" src="../_images/plot.svg"/>'
 

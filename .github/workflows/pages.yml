@@ -28,7 +28,7 @@ jobs:
       - name: Build
         env:
           # Google Chrome comes with GitHub's Ubuntu runners; it prints the
-          # PDF handouts (scripts/slides.py pdf), which must not be skipped.
+          # PDF handouts (tools/slides.py pdf), which must not be skipped.
           RLNOTES_CHROMIUM: /usr/bin/google-chrome
           RLNOTES_REQUIRE_BROWSER: "1"
         run: make book

@@ -14,7 +14,6 @@ import http.server
 import os
 import posixpath
 import re
-import sys
 import threading
 import time
 from dataclasses import dataclass, field
@@ -22,13 +21,9 @@ from pathlib import Path
 
 import pytest
 
+from tools import browser, slides, toc
+
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
-
-import slides  # noqa: E402
-import toc  # noqa: E402
-
-import browser  # noqa: E402
 
 HTML = ROOT / "_build" / "html"
 SCREENSHOTS = ROOT / "_build" / "screenshots"

@@ -16,11 +16,10 @@ from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
-import slides
 from checks import AXE_FAILING, AXE_UNREPORTABLE_JS, RAW_TEX_JS
 
-import browser
 from conftest import HTML, ROOT, TIMEOUT_MS, VIEWPORT, toc_decks
+from tools import browser, slides
 
 SURVEY_JS = (Path(__file__).parent / "deck_survey.js").read_text(encoding="utf-8")
 AXE = ROOT / "node_modules" / "axe-core" / "axe.min.js"

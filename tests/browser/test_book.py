@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import posixpath
 import re
-import sys
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -42,12 +41,8 @@ from conftest import (
     toc_decks,
     toc_pages,
 )
-
-sys.path.insert(0, str(ROOT / "scripts"))
-
-import book_pdf  # noqa: E402
-import notebooks_zip  # noqa: E402
-from sphinx_offline import chapter_number  # noqa: E402
+from tools import book_pdf, notebooks_zip
+from tools.sphinx_offline import chapter_number
 
 PAGES = [*toc_pages(), "index.html", "search.html"]
 CHAPTERS = [f"{deck.docname}.html" for deck in toc_decks()]

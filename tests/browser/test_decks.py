@@ -8,11 +8,9 @@ from __future__ import annotations
 
 import posixpath
 import re
-import sys
 import zlib
 
 import pytest
-import slides
 import yaml
 from deck_fixtures import (  # noqa: F401 (deck_visit, file_visit are fixtures)
     DECKS,
@@ -25,11 +23,8 @@ from deck_fixtures import (  # noqa: F401 (deck_visit, file_visit are fixtures)
     run_axe,
 )
 
-import browser
-from conftest import HTML, ROOT, SCREENSHOTS, TIMEOUT_MS, VIEWPORT
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import contact_sheet  # noqa: E402
+from conftest import HTML, SCREENSHOTS, TIMEOUT_MS, VIEWPORT
+from tools import browser, contact_sheet, slides
 
 CHAPTERS = [d for d in DECKS if d.chapter is not None]
 CHAPTER_5 = [next((d for d in CHAPTERS if d.chapter == 5), CHAPTERS[0])]

@@ -1,6 +1,6 @@
 """`make lab`: a chapter opens in JupyterLab with RISE, offline.
 
-Starts the same command as ``make lab`` (scripts/lab.py) headless on a
+Starts the same command as ``make lab`` (tools/lab.py) headless on a
 loopback port with a token, opens one chapter in Chromium with the network
 blocked, checks that the notebook renders (its markdown typeset, its code
 cells shown) and that RISE's slideshow command is in the notebook toolbar,
@@ -14,20 +14,14 @@ import secrets
 import signal
 import socket
 import subprocess
-import sys
 import time
 import urllib.request
 from pathlib import Path
 
 import pytest
 
-from conftest import ROOT, SCREENSHOTS
-
-sys.path.insert(0, str(ROOT / "scripts"))
-
-import lab  # noqa: E402
-
-import browser  # noqa: E402
+from conftest import SCREENSHOTS
+from tools import browser, lab
 
 CHAPTER = "01_markov_processes.ipynb"
 #: Seconds for the server to answer and (in ms) for the page to show the

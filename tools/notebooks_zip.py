@@ -1,7 +1,7 @@
 """A zip of the book's notebooks with the package they import, for download.
 
 The book's index page links to ``rlnotes-notebooks.zip`` in the HTML output;
-the book build (``scripts/sphinx_offline.py``) writes it when it finishes, so
+the book build (``tools/sphinx_offline.py``) writes it when it finishes, so
 every build carries the notebooks it was built from. The notebooks import
 ``rlnotes``, so the zip holds the package source and what installs it too:
 
@@ -12,7 +12,7 @@ Unzip, ``python -m venv .venv && .venv/bin/pip install -r requirements.lock
 -e .``, then open ``book/`` in Jupyter. The archive is deterministic: the
 same files give the same bytes (sorted names, fixed timestamps and modes).
 
-Usage: ``python scripts/notebooks_zip.py OUT.zip`` (from the repository).
+Usage: ``python -m tools.notebooks_zip OUT.zip`` (from the repository).
 """
 
 from __future__ import annotations
@@ -21,10 +21,9 @@ import sys
 import zipfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
+from tools.toc import toc_docnames
 
-from toc import toc_docnames  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 ZIP_NAME = "rlnotes-notebooks.zip"
 FOLDER = "rlnotes-notebooks"

@@ -6,7 +6,7 @@ cell mid-slide. Everything comes from ``.venv`` (jupyterlab and jupyterlab-rise
 are pinned in requirements.lock), and nothing is fetched from the web: the news
 feed and the update check are off, so the lab works offline in a lecture hall.
 
-Usage: ``python scripts/lab.py [JUPYTER-LAB-OPTIONS...]`` (what ``make lab``
+Usage: ``python -m tools.lab [JUPYTER-LAB-OPTIONS...]`` (what ``make lab``
 runs; ``make lab LAB_FLAGS="--port 8899 --no-browser"`` passes options on).
 The test in tests/browser/test_lab.py starts the same command headless.
 """

@@ -1,6 +1,6 @@
 """A contact sheet per deck: every slide, as presented, on one PNG.
 
-``python scripts/contact_sheet.py [DECK ...]`` opens each built deck
+``python -m tools.contact_sheet [DECK ...]`` opens each built deck
 (default: all of ``_build/html/slides/*.slides.html``) in headless Chromium
 over ``file://``, shows every slide with all its fragments, and writes a grid
 of thumbnails to ``_build/screenshots/NAME-contact.png``: the quick way to
@@ -11,14 +11,9 @@ from __future__ import annotations
 
 import argparse
 import io
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-import slides  # noqa: E402
-
-import browser  # noqa: E402
+from tools import browser, slides
 
 OUT = slides.ROOT / "_build" / "screenshots"
 THUMB = (427, 240)

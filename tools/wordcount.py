@@ -5,7 +5,7 @@ directive option lines, display math and MyST roles removed; the reading time
 assumes 200 words a minute. Folded dropdowns and exercise solutions count as
 prose: a reader may open them.
 
-Usage: ``python scripts/wordcount.py book/*.ipynb``
+Usage: ``python -m tools.wordcount book/*.ipynb``
 """
 
 from __future__ import annotations

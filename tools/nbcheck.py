@@ -27,14 +27,14 @@ Checked for every notebook:
 * a figure cell (``metadata.mystnb.figure``) has a ``name``, a ``caption`` and
   its alt text where myst-nb reads it, ``metadata.mystnb.image.alt``: an alt
   text anywhere else is silently ignored and the page shows the file name;
-* a slide cell (a markdown cell with a ``{slide}`` directive, scripts/slides.py)
+* a slide cell (a markdown cell with a ``{slide}`` directive, tools/slides.py)
   holds that one directive and nothing else, has the cell id of its
   ``:label:`` and is ``skip`` for RISE; no cell is a "Speaker notes" box (the
   notes of a slide are the book text after it).
 
 Checked for every notebook and markdown page (``.md``) given: each symbol that
 has a MathJax macro in ``_config.yml`` is written with it (``\\E``, not
-``\\mathbb{E}``), as ``scripts/macros.py --check`` reports; ``scripts/macros.py
+``\\mathbb{E}``), as ``tools/macros.py --check`` reports; ``tools/macros.py
 --fix`` rewrites them (``--fix`` here does not).
 
 ``--fix`` rewrites the kernelspec, drops timing metadata and merges split
@@ -49,8 +49,9 @@ import re
 import sys
 from pathlib import Path
 
-import macros
 import nbformat
+
+from tools import macros
 
 NO_OUTPUT_TAG = "no-output"
 EXACT_OUTPUT_TAG = "exact-output"

@@ -9,7 +9,7 @@ the book's MathJax, applies the book's print style sheet
 (``book_assets/rlnotes.css``) and prints, with an outline from the headings
 and page numbers in the footer. The joined page is deleted afterwards.
 
-Usage: ``python scripts/book_pdf.py [--html-dir _build/html]`` writes
+Usage: ``python -m tools.book_pdf [--html-dir _build/html]`` writes
 ``_build/html/rlnotes-book.pdf``. Without /usr/bin/chromium it says so and
 skips (exit 0), unless RLNOTES_REQUIRE_BROWSER=1 (exit 1), as ``slides.py pdf``.
 """
@@ -20,18 +20,15 @@ import argparse
 import html
 import posixpath
 import re
-import sys
 import time
 from pathlib import Path
 
 import yaml
 
+from tools import browser
+from tools.toc import toc_docnames
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-
-from toc import toc_docnames  # noqa: E402
-
-import browser  # noqa: E402
 
 HTML_DIR = ROOT / "_build" / "html"
 PDF_NAME = "rlnotes-book.pdf"

@@ -2,7 +2,7 @@
 
 The macros are defined once, in ``_config.yml``
 (``sphinx.config.mathjax3_config.tex.macros``); the book and, through
-``scripts/slides.py``, the decks read them from there. This script finds the
+``tools/slides.py``, the decks read them from there. This script finds the
 spelled-out forms of those symbols (``\\mathbb{E}`` for ``\\E``, ``V_\\pi`` for
 ``\\Vpi``, ``\\lVert x \\rVert_\\infty`` for ``\\supnorm{x}``, ...) and, with
 ``--fix``, replaces them by the macro. Each macro expands to exactly the form it
@@ -15,8 +15,8 @@ MathJax macros), code fences and inline code are left alone.
 
 Usage::
 
-    python scripts/macros.py --check book/*.ipynb book/*.md   # exit 1 if any
-    python scripts/macros.py --fix book/*.ipynb book/*.md     # rewrite in place
+    python -m tools.macros --check book/*.ipynb book/*.md   # exit 1 if any
+    python -m tools.macros --fix book/*.ipynb book/*.md     # rewrite in place
 """
 
 from __future__ import annotations
@@ -110,7 +110,7 @@ class Finding:
     def __str__(self) -> str:
         return (
             f"{self.where}: {self.text!r} spelled out: write \\{self.macro} "
-            "(run scripts/macros.py --fix)"
+            "(run tools/macros.py --fix)"
         )
 
 

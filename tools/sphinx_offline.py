@@ -10,7 +10,7 @@
   ``const``), are dropped
   when thebe is off (live code needs a remote kernel anyway).
 - Every chapter that is a notebook gets links to its slide deck and PDF
-  handout (built by ``scripts/slides.py`` into ``slides/``) under its title.
+  handout (built by ``tools/slides.py`` into ``slides/``) under its title.
 
 Loaded through ``sphinx.local_extensions`` in ``_config.yml``.
 """
@@ -20,7 +20,6 @@ from __future__ import annotations
 import html
 import json
 import posixpath
-import sys
 from pathlib import Path
 
 from docutils import nodes
@@ -29,11 +28,8 @@ from sphinx.environment.collectors.toctree import TocTreeCollector
 from sphinx.errors import ConfigError, ExtensionError
 from sphinx.util.docutils import SphinxDirective
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-import notebooks_zip  # noqa: E402
-import web_assets  # noqa: E402
-from toc import chapter_number  # noqa: E402
+from tools import notebooks_zip, web_assets
+from tools.toc import chapter_number
 
 SLIDES_SUBDIR = "slides"
 HERE = Path(__file__).resolve().parent
@@ -206,7 +202,7 @@ class SlideDirective(SphinxDirective):
     """``{slide} Heading``: the text of one slide, kept next to the book text.
 
     The body (a few bullets, an equation) is rendered by Sphinx like any other
-    MyST, and hidden on the page; ``scripts/slides.py`` cuts the decks out of
+    MyST, and hidden on the page; ``tools/slides.py`` cuts the decks out of
     the built chapter, with the book text up to the next slide as the speaker
     notes. Options: ``:label:`` (required, the slide's id ``slide-LABEL``),
     ``:show:`` ids of the book's figures, equations or boxes to show on the

@@ -1,8 +1,8 @@
 """Cut the slide decks out of the built book, and print their PDF handouts.
 
 The slides are written in the chapters, as ``{slide}`` directives
-(scripts/sphinx_offline.py) that Sphinx renders, hidden, into each chapter
-page. ``python scripts/slides.py build`` reads the built pages
+(tools/sphinx_offline.py) that Sphinx renders, hidden, into each chapter
+page. ``python -m tools.slides build`` reads the built pages
 (``_build/html/book/NN_*.html``) and writes one reveal.js deck per chapter,
 ``_build/html/slides/NN_*.slides.html``: a title slide, then one slide per
 ``{slide}``, whose speaker notes are the book text that follows it up to the
@@ -10,10 +10,10 @@ next slide. Numbers, cross-references, citations and boxes are Sphinx's, so
 they are the book's by construction. ``book/lecture.yml`` lists slide ids for
 the seed lecture as one deck, ``lecture.slides.html``.
 
-``python scripts/slides.py check`` applies the slide rules (RULES) to the
+``python -m tools.slides check`` applies the slide rules (RULES) to the
 built decks; ``survey`` prints per deck the numbers the rules are about.
 
-``python scripts/slides.py pdf`` prints each deck (reveal's ``?print-pdf``
+``python -m tools.slides pdf`` prints each deck (reveal's ``?print-pdf``
 view, headless Chromium) to ``NAME.pdf`` and a notes handout (each slide, then
 its notes) to ``NAME-notes.pdf``. Without Chromium it says so and skips,
 unless ``RLNOTES_REQUIRE_BROWSER=1``.
@@ -29,7 +29,6 @@ import os
 import posixpath
 import re
 import statistics
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,12 +36,8 @@ from pathlib import Path
 import yaml
 from bs4 import BeautifulSoup, NavigableString, Tag
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-import web_assets  # noqa: E402
-from toc import chapter_number, toc_docnames  # noqa: E402
-
-import browser  # noqa: E402
+from tools import browser, web_assets
+from tools.toc import chapter_number, toc_docnames
 
 ROOT = web_assets.ROOT
 TEMPLATE = ROOT / "templates" / "rlnotes_reveal"

@@ -4,7 +4,7 @@ The versions are pinned in ``package.json``/``package-lock.json`` and installed
 with ``npm ci`` into ``node_modules/``; this module copies only the files the
 pages load, so ``_build/html`` works from ``file://`` with no network.
 
-Usage: ``python scripts/web_assets.py OUTDIR`` copies MathJax into
+Usage: ``python -m tools.web_assets OUTDIR`` copies MathJax into
 ``OUTDIR/_static/mathjax`` and reveal.js into ``OUTDIR/slides/assets``.
 """
 
