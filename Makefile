@@ -161,12 +161,12 @@ lint: $(STAMP)
 	$(BIN)/python -m tools.nbcheck $(NOTEBOOKS) $(wildcard book/*.md)
 
 # Every test has a time limit (pytest-timeout, `timeout` in pyproject.toml).
-# The docstring examples of src/rlnotes run too (--doctest-modules). A run that
-# collects no test (pytest's exit code 5, e.g. every worker crashed while
-# collecting) is a failure like any other.
+# The docstring examples of src/rlnotes and tools/ run too (--doctest-modules).
+# A run that collects no test (pytest's exit code 5, e.g. every worker crashed
+# while collecting) is a failure like any other.
 # The web assets come first: tests/test_macros.py reads MathJax's bundle.
 unit: $(STAMP) $(NODE_STAMP)
-	$(BIN)/pytest $(XDIST) --doctest-modules src/rlnotes tests --ignore=tests/browser
+	$(BIN)/pytest $(XDIST) --doctest-modules src/rlnotes tools tests --ignore=tests/browser
 
 # Each notebook runs in one kernel on one worker (--dist loadfile), cells in
 # order; a cell may take up to 10 minutes (kernel start-up included).
@@ -232,17 +232,28 @@ grade-calibrate: $(STAMP)
 ## Mutation testing (not part of `make test`) --------------------------------
 
 # How many small code changes (mutants) the unit tests catch, per core module:
-# tools/mutate.py forks one child per mutant and runs only the tests that call
-# the mutated function, cheapest first, with a CPU-time limit (a mutant that
-# loops is stopped after 4x its tests' baseline CPU, at least 30 s). Equivalent
-# mutants, with reasons, are listed in
-# tools/mutate_equivalent.txt. MUTATE_MODULES=policies,dp runs some modules only.
+# mutmut 3 (pinned in requirements-bench.lock, installed on first use without the
+# benchmark peers), configured in pyproject.toml's [tool.mutmut]: the modules, the
+# test files, a CPU-time limit per mutant (4x its tests' time + 30 s). It runs
+# only the tests that call the mutated function, quickest first, in forked
+# children (MUTATE_JOBS of them), and keeps its results in mutants/, so a stopped
+# run resumes. tools/mutation.py runs it module by module (MUTATE_MODULES=dp,chains
+# picks some) and writes benchmarks/mutation.md: killed / timeout / survived /
+# equivalent / score per module, the survivors by name. Equivalent mutants, with
+# reasons, are listed in tools/mutation_equivalent.txt.
+MUTATE_STAMP := $(VENV)/.mutmut-installed
 MUTATE_MODULES ?=
-MUTATE_JOBS ?= 2
+MUTATE_JOBS ?= 1
+
+$(MUTATE_STAMP): requirements-bench.lock | $(STAMP)
+	$(BIN)/python -m pip install -q -c requirements-bench.lock mutmut
+	touch $@
+
 .PHONY: mutate
-mutate: $(STAMP)
-	$(BIN)/python -m tools.mutate --jobs $(MUTATE_JOBS) \
+mutate: $(STAMP) $(MUTATE_STAMP)
+	$(BIN)/python -m tools.mutation run --jobs $(MUTATE_JOBS) \
 		$(if $(MUTATE_MODULES),--modules $(MUTATE_MODULES))
+	$(BIN)/python -m tools.mutation report
 
 ## Maintenance ---------------------------------------------------------------
 
@@ -257,4 +268,4 @@ clean:
 	rm -rf $(BUILD)
 
 distclean: clean
-	rm -rf $(VENV) node_modules .pytest_cache .ruff_cache src/*.egg-info
+	rm -rf $(VENV) node_modules .pytest_cache .ruff_cache src/*.egg-info mutants
