@@ -237,7 +237,7 @@ grade-calibrate: $(STAMP)
 # test files, a CPU-time limit per mutant (4x its tests' time + 30 s). It runs
 # only the tests that call the mutated function, quickest first, in forked
 # children (MUTATE_JOBS of them), and keeps its results in mutants/, so a stopped
-# run resumes. tools/mutation.py runs it module by module (MUTATE_MODULES=dp,chains
+# run resumes. tools/mutation.py runs it module by module (MUTATE_MODULES=mdp.dp,mdp.chains
 # picks some) and writes benchmarks/mutation.md: killed / timeout / survived /
 # equivalent / score per module, the survivors by name. Equivalent mutants, with
 # reasons, are listed in tools/mutation_equivalent.txt.

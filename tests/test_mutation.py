@@ -51,5 +51,5 @@ def test_an_equivalent_entry_without_a_reason_is_refused(tmp_path):
 
 def test_unknown_module_is_refused(capsys):
     with pytest.raises(SystemExit):
-        mutation.main(["report", "--modules", "dp,nosuch"])
+        mutation.main(["report", "--modules", "mdp.dp,nosuch"])
     assert "unknown ['nosuch']" in capsys.readouterr().err
