@@ -145,7 +145,7 @@ def test_updates_until_optimal_rejects_plain_agents():
 @pytest.fixture(scope="module")
 def figure_8_2():
     # S&B average 30 runs; 10 suffice for the qualitative claims below.
-    return planning.figure_8_2(runs=10, episodes=20, seed=1)
+    return rl.experiments.figure_8_2(runs=10, episodes=20, seed=1)
 
 
 def test_figure_8_2_planning_agents_learn_in_a_few_episodes(figure_8_2):
@@ -188,7 +188,7 @@ def test_figure_8_5_only_dyna_q_plus_finds_the_shortcut():
     # S&B Figure 8.5: after the shortcut opens, Dyna-Q keeps the long way (its
     # greedy path stays 16 or more steps in every run) while Dyna-Q+ finds the
     # 10-step one and earns reward faster. Fixed seed, 3 runs, n = 10 (see the chapter).
-    out = planning.figure_8_5(runs=3, planning_steps=10, seed=0)
+    out = rl.experiments.figure_8_5(runs=3, planning_steps=10, seed=0)
     after = rl.examples.shortcut_maze(changed=True)
     assert (out["Dyna-Q"].path_lengths(after) >= 16).all()
     late = {k: v.rewards[:, -1500:].sum(axis=1).mean() for k, v in out.items()}
@@ -285,9 +285,24 @@ def test_figure_8_4_dyna_q_plus_recovers_more_often():
     # The chapter's Figure 8.4 (20 runs, seed 0): 2000 steps after the change
     # nearly all Dyna-Q+ greedy paths take the new 16-step path (printed: 19 of
     # 20), far fewer of Dyna-Q's (printed: 8), and Dyna-Q+ ends with more reward.
-    out = planning.figure_8_4(runs=20, seed=0)
+    out = rl.experiments.figure_8_4(runs=20, seed=0)
     after = rl.examples.blocking_maze(changed=True)
     found = {k: int((v.path_lengths(after) <= 16).sum()) for k, v in out.items()}
     assert found == {"Dyna-Q": 8, "Dyna-Q+": 19}
     total = {k: v.rewards.sum(axis=1).mean() for k, v in out.items()}
     assert total["Dyna-Q+"] > 1.5 * total["Dyna-Q"]
+
+
+def test_dyna_q_runs_takes_planning_steps_and_kappa_per_run():
+    maze = rl.examples.dyna_maze()
+    one = planning.dyna_q_runs(maze, 3, planning_steps=5, episodes=4, seed=2)
+    each = planning.dyna_q_runs(maze, 3, planning_steps=[5, 5, 5], episodes=4, seed=2)
+    assert np.array_equal(one.steps, each.steps) and np.array_equal(one.Q, each.Q)
+    mixed = planning.dyna_q_runs(
+        maze, 2, planning_steps=[0, 50], kappa=[0.0, 1e-3], episodes=4, seed=2
+    )
+    assert mixed.steps.shape == (2, 4)
+    with pytest.raises(ValueError, match=r"planning_steps must be one value or one"):
+        planning.dyna_q_runs(maze, 3, planning_steps=[5, 5], episodes=4)
+    with pytest.raises(ValueError, match=r"kappa must be >= 0"):
+        planning.dyna_q_runs(maze, 2, planning_steps=5, kappa=[0.0, -1.0], episodes=4)

@@ -278,7 +278,7 @@ def test_q_learning_runs_agrees_with_the_agents(cls, double):
 
 
 def test_figure_6_5():
-    out = runs.figure_6_5(runs=2000, episodes=100)
+    out = experiments.figure_6_5(runs=2000, episodes=100)
     q, se_q = out["Q-learning"]
     dq, _ = out["Double Q-learning"]
     assert q.shape == dq.shape == (100,)

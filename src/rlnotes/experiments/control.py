@@ -18,9 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _checks
+from ..envs.examples import maximization_bias
 from ..envs.grid import GridMDP, build
 from ..learn.offpolicy import Streams, behaviour_streams, n_step_sarsa
-from ..learn.runs import control_runs
+from ..learn.runs import control_runs, q_learning_runs
 from ..mdp.models import MDP
 
 __all__ = [
@@ -30,6 +31,7 @@ __all__ = [
     "cliff_walking",
     "figure_6_3",
     "figure_7_4",
+    "figure_6_5",
 ]
 
 #: The methods of Figure 6.3: label -> ``method`` of :func:`control_runs`.
@@ -190,3 +192,47 @@ def figure_7_4(
         last = dict.fromkeys(reversed(list(zip(s, a, strict=True))))  # last visits
         updated[n] = tuple(reversed([p for p in last if p in changed]))
     return NStepEpisode(mdp, path, tuple(a), Q, updated)
+
+
+def figure_6_5(
+    runs: int = 10_000,
+    episodes: int = 300,
+    alpha: float = 0.1,
+    epsilon: float = 0.1,
+    n_b_actions: int = 10,
+    seed: int = 0,
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """S&B Figure 6.5: % left actions from A, Q-learning against Double Q-learning.
+
+    On :func:`rlnotes.envs.examples.maximization_bias` with B's rewards N(-0.1, 1),
+    gamma 1. Returns, per method, the percentage of runs that went left from A in
+    each episode and its standard error over the runs.
+
+    Examples
+    --------
+    >>> out = figure_6_5(runs=500, episodes=20)
+    >>> left, se = out["Q-learning"]
+    >>> left.shape, bool(left[5:].mean() > out["Double Q-learning"][0][5:].mean())
+    ((20,), True)
+    """
+    mdp = maximization_bias(n_b_actions)
+    A = mdp.index("A")
+    std = np.zeros((mdp.n_states, mdp.n_actions))
+    std[mdp.index("B")] = 1.0
+    out = {}
+    for name, double in (("Q-learning", False), ("Double Q-learning", True)):
+        result = q_learning_runs(
+            mdp,
+            runs,
+            episodes,
+            alpha,
+            epsilon,
+            double=double,
+            start=A,
+            reward_std=std,
+            seed=seed,
+        )
+        left = 100.0 * (result.first_action == 0)
+        se = left.std(axis=0, ddof=1) / np.sqrt(runs) if runs > 1 else 0 * left[0]
+        out[name] = (left.mean(axis=0), se)
+    return out

@@ -20,8 +20,8 @@ real and simulated, in ``updates``.
 
 :func:`dyna_q_runs` plays Dyna-Q and Dyna-Q+ on a deterministic grid maze for many
 runs at once (one row of numpy arrays per run), for S&B's Figures 8.2, 8.4 and
-8.5; :func:`figure_8_2`, :func:`figure_8_4` and :func:`figure_8_5` are those
-figures. :func:`updates_until_optimal` measures an agent as S&B's Example 8.4
+8.5 (their drivers are in :mod:`rlnotes.experiments.planning`).
+:func:`updates_until_optimal` measures an agent as S&B's Example 8.4
 does.
 """
 
@@ -46,9 +46,6 @@ __all__ = [
     "PlanningRuns",
     "PrioritizedSweepingAgent",
     "dyna_q_runs",
-    "figure_8_2",
-    "figure_8_4",
-    "figure_8_5",
     "greedy_path_length",
     "updates_until_optimal",
 ]
@@ -363,13 +360,13 @@ def dyna_q_runs(
     maze,
     runs: int,
     *,
-    planning_steps: int,
+    planning_steps,
     episodes: int | None = None,
     steps: int | None = None,
     change_at: Sequence[int] = (),
     alpha: float = 0.1,
     epsilon: float = 0.1,
-    kappa: float = 0.0,
+    kappa=0.0,
     seed: int | None = None,
     max_steps: int = 100_000,
 ) -> PlanningRuns:
@@ -385,7 +382,9 @@ def dyna_q_runs(
     Give ``episodes`` (each run plays that many: S&B Figure 8.2) or ``steps`` (each
     run makes that many real steps, episodes restarting at ``S``: Figures 8.4,
     8.5). ``maze`` may be a sequence of mazes of one shape, the environment
-    switching to the next one at each real step in ``change_at``.
+    switching to the next one at each real step in ``change_at``. ``planning_steps``
+    and ``kappa`` are one value for every run or one per run, so that the curves of
+    one figure (Dyna-Q beside Dyna-Q+, n = 0, 5, 50) share one loop.
 
     While a Dyna-Q run has seen no nonzero reward its ``Q`` is exactly 0 and a
     planning update cannot change it; those updates are skipped. In episodes mode
@@ -402,14 +401,12 @@ def dyna_q_runs(
     """
     mazes = _mazes(maze)
     runs = _checks.positive_int("runs", runs)
-    n = _checks.nonnegative_int("planning_steps", planning_steps)
-    kappa = _checks.finite_real("kappa", kappa)
-    if kappa < 0:
-        raise ValueError(f"kappa must be >= 0, got {kappa}")
+    n = _per_run("planning_steps", planning_steps, runs, _checks.nonnegative_int)
+    kappa = _per_run("kappa", kappa, runs, _nonnegative_real)
     return _run_rows(
         mazes,
-        np.full(runs, n),
-        np.full(runs, kappa),
+        n,
+        kappa,
         episodes=episodes,
         steps=steps,
         change_at=change_at,
@@ -418,6 +415,25 @@ def dyna_q_runs(
         seed=seed,
         max_steps=max_steps,
     )
+
+
+def _nonnegative_real(name: str, value) -> float:
+    value = _checks.finite_real(name, value)
+    if value < 0:
+        raise ValueError(f"{name} must be >= 0, got {value}")
+    return value
+
+
+def _per_run(name: str, value, runs: int, check) -> np.ndarray:
+    """``value`` (one for all runs, or a sequence of one per run) as an array."""
+    if isinstance(value, Sequence | np.ndarray) and not isinstance(value, str):
+        values = list(value)
+        if len(values) != runs:
+            raise ValueError(
+                f"{name} must be one value or one per run ({runs}), got {len(values)}"
+            )
+        return np.array([check(name, v) for v in values])
+    return np.full(runs, check(name, value))
 
 
 def _run_rows(
@@ -549,104 +565,3 @@ def _run_rows(
             live = live[:0]
     Q = Q.reshape(runs, S, A)
     return PlanningRuns(lengths[back], rewards[back], Q[back], cells)
-
-
-def figure_8_2(
-    runs: int = 30,
-    episodes: int = 50,
-    planning_steps: Sequence[int] = (0, 5, 50),
-    seed: int = 0,
-) -> dict[int, np.ndarray]:
-    """S&B Figure 8.2: steps per episode of Dyna-Q on the Dyna maze.
-
-    Alpha 0.1, epsilon 0.1, gamma 0.95, ``Q = 0``, ties at random, as S&B. Returns,
-    per number of planning steps, the (runs, episodes) episode lengths.
-    """
-    from ..envs.examples import dyna_maze
-
-    ns = [_checks.nonnegative_int("planning_steps", n) for n in planning_steps]
-    runs = _checks.positive_int("runs", runs)
-    out = _run_rows(
-        (dyna_maze(),),
-        np.repeat(ns, runs),
-        np.zeros(runs * len(ns)),
-        episodes=episodes,
-        steps=None,
-        change_at=(),
-        alpha=0.1,
-        epsilon=0.1,
-        seed=seed,
-        max_steps=100_000,
-    )
-    return {n: out.steps[k * runs : (k + 1) * runs] for k, n in enumerate(ns)}
-
-
-def _changing_figure(mazes, runs, steps, change, planning_steps, kappa, alpha, seed):
-    """Dyna-Q (the first ``runs`` rows) and Dyna-Q+ (the others) in one loop."""
-    runs = _checks.positive_int("runs", runs)
-    n = _checks.nonnegative_int("planning_steps", planning_steps)
-    kappa = _checks.positive_real("kappa", kappa)
-    out = _run_rows(
-        mazes,
-        np.full(2 * runs, n),
-        np.repeat([0.0, kappa], runs),
-        episodes=None,
-        steps=steps,
-        change_at=(change,),
-        alpha=alpha,
-        epsilon=0.1,
-        seed=seed,
-        max_steps=100_000,
-    )
-
-    def part(rows: slice) -> PlanningRuns:
-        return PlanningRuns(out.steps[rows], out.rewards[rows], out.Q[rows], out.states)
-
-    return {"Dyna-Q": part(slice(0, runs)), "Dyna-Q+": part(slice(runs, None))}
-
-
-def figure_8_4(
-    runs: int = 20,
-    steps: int = 3000,
-    change: int = 1000,
-    planning_steps: int = 10,
-    kappa: float = 1e-4,
-    alpha: float = 1.0,
-    seed: int = 0,
-) -> dict[str, PlanningRuns]:
-    """S&B Figure 8.4: cumulative reward on the blocking maze, Dyna-Q and Dyna-Q+.
-
-    The maze changes after ``change`` steps. S&B do not give the parameters; the
-    defaults are those of Zhang's reproduction of the book's figures (alpha 1, a
-    deterministic maze). Returns per method its :class:`PlanningRuns` (``rewards``
-    per step; ``rewards.cumsum(axis=1)`` is the figure's curve).
-    """
-    from ..envs.examples import blocking_maze
-
-    mazes = (blocking_maze(), blocking_maze(changed=True))
-    return _changing_figure(
-        mazes, runs, steps, change, planning_steps, kappa, alpha, seed
-    )
-
-
-def figure_8_5(
-    runs: int = 5,
-    steps: int = 6000,
-    change: int = 3000,
-    planning_steps: int = 50,
-    kappa: float = 1e-3,
-    alpha: float = 1.0,
-    seed: int = 0,
-) -> dict[str, PlanningRuns]:
-    """S&B Figure 8.5: cumulative reward on the shortcut maze, Dyna-Q and Dyna-Q+.
-
-    The shortcut opens after ``change`` steps. Defaults as :func:`figure_8_4`
-    (Zhang's), with a larger ``kappa`` so that the bonus pays for the detour of
-    exploring. Returns per method its :class:`PlanningRuns`.
-    """
-    from ..envs.examples import shortcut_maze
-
-    mazes = (shortcut_maze(), shortcut_maze(changed=True))
-    return _changing_figure(
-        mazes, runs, steps, change, planning_steps, kappa, alpha, seed
-    )

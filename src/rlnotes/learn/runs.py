@@ -29,7 +29,7 @@ from .control import (
     sarsa_target,
 )
 
-__all__ = ["METHODS", "ControlRuns", "control_runs", "figure_6_5", "q_learning_runs"]
+__all__ = ["METHODS", "ControlRuns", "control_runs", "q_learning_runs"]
 
 
 @dataclass(frozen=True)
@@ -223,49 +223,3 @@ def q_learning_runs(
         seed=seed,
         max_steps=max_steps,
     )
-
-
-def figure_6_5(
-    runs: int = 10_000,
-    episodes: int = 300,
-    alpha: float = 0.1,
-    epsilon: float = 0.1,
-    n_b_actions: int = 10,
-    seed: int = 0,
-) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """S&B Figure 6.5: % left actions from A, Q-learning against Double Q-learning.
-
-    On :func:`rlnotes.envs.examples.maximization_bias` with B's rewards N(-0.1, 1),
-    gamma 1. Returns, per method, the percentage of runs that went left from A in
-    each episode and its standard error over the runs.
-
-    Examples
-    --------
-    >>> out = figure_6_5(runs=500, episodes=20)
-    >>> left, se = out["Q-learning"]
-    >>> left.shape, bool(left[5:].mean() > out["Double Q-learning"][0][5:].mean())
-    ((20,), True)
-    """
-    from ..envs.examples import maximization_bias
-
-    mdp = maximization_bias(n_b_actions)
-    A = mdp.index("A")
-    std = np.zeros((mdp.n_states, mdp.n_actions))
-    std[mdp.index("B")] = 1.0
-    out = {}
-    for name, double in (("Q-learning", False), ("Double Q-learning", True)):
-        result = q_learning_runs(
-            mdp,
-            runs,
-            episodes,
-            alpha,
-            epsilon,
-            double=double,
-            start=A,
-            reward_std=std,
-            seed=seed,
-        )
-        left = 100.0 * (result.first_action == 0)
-        se = left.std(axis=0, ddof=1) / np.sqrt(runs) if runs > 1 else 0 * left[0]
-        out[name] = (left.mean(axis=0), se)
-    return out
