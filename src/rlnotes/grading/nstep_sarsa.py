@@ -379,8 +379,9 @@ mistake it matches):
   speed          {RUNS} runs, n = {SPEED_N}, lr {_LR}, discount {_D}, epsilon {_E}
                  on a corridor of {LENGTH} cells (start 0; 0 left, 1 right; +1 for
                  entering the last cell, which ends the episode; at most
-                 {MAX_STEPS} steps): episodes 2-{EPISODES} must take at most {SPEED:g}
-                 steps on average (one-step SARSA in its place fails)
+                 {MAX_STEPS} steps, a cut episode's last learn has t=False and the
+                 next step starts at 0): episodes 2-{EPISODES} must take at most
+                 {SPEED:g} steps on average (one-step SARSA in its place fails)
   own code       the file does not use rlnotes
   Chosen so that a correct agent fails speed with probability < 0.1 % and
   one-step SARSA passes it with < 0.1 % (benchmarks/grade_nstep.md).
