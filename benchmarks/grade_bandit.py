@@ -14,12 +14,11 @@ tail probability (the shares are means over 10 runs x 250 steps).
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import time
-from math import erfc, sqrt
 from pathlib import Path
 
 import numpy as np
+from calibration import below, submitted_class
 
 from rlnotes.grading import bandit
 from rlnotes.grading.functions import LocalObjects
@@ -37,21 +36,6 @@ AGENTS = {
 }
 
 
-def load(name):
-    spec = importlib.util.spec_from_file_location(name, SUBMISSIONS / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.EpsilonGreedy
-
-
-def below(values, threshold) -> float:
-    """Normal approximation of P(value < threshold)."""
-    m, s = float(np.mean(values)), float(np.std(values, ddof=1))
-    if s == 0:
-        return float(m < threshold)
-    return 0.5 * erfc((m - threshold) / (s * sqrt(2)))
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=200)
@@ -59,7 +43,7 @@ def main() -> None:
     start = time.perf_counter()
     rows = []
     for name, correct in AGENTS.items():
-        cls = load(name)
+        cls = submitted_class(SUBMISSIONS, name, "EpsilonGreedy")
         c, d = [], []
         for seed in range(args.seeds):
             share = bandit.track(LocalObjects(cls), seed=seed)

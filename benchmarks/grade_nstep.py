@@ -14,12 +14,11 @@ episodes).
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import time
-from math import erfc, sqrt
 from pathlib import Path
 
 import numpy as np
+from calibration import above, submitted_class
 
 from rlnotes.grading import nstep_sarsa
 from rlnotes.grading.functions import LocalObjects
@@ -39,21 +38,6 @@ AGENTS = {
 }
 
 
-def load(name):
-    spec = importlib.util.spec_from_file_location(name, SUBMISSIONS / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.NStepSarsa
-
-
-def above(values, threshold) -> float:
-    """Normal approximation of P(value > threshold)."""
-    m, s = float(np.mean(values)), float(np.std(values, ddof=1))
-    if s == 0:
-        return float(m > threshold)
-    return 0.5 * erfc((threshold - m) / (s * sqrt(2)))
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=200)
@@ -61,7 +45,7 @@ def main() -> None:
     start = time.perf_counter()
     rows, threshold = [], nstep_sarsa.SPEED
     for name, correct in AGENTS.items():
-        cls = load(name)
+        cls = submitted_class(SUBMISSIONS, name, "NStepSarsa")
         x = np.array([nstep_sarsa.corridor_speed(LocalObjects(cls), seed=seed)
                       for seed in range(args.seeds)])  # fmt: skip
         fails = int((x > threshold).sum())
