@@ -275,6 +275,18 @@ def finite_real(name: str, value) -> float:
     return float(value)
 
 
+def nonnegative_real(name: str, value) -> float:
+    """``value`` as a finite float >= 0 (bools and strings refused).
+
+    >>> nonnegative_real("kappa", 0)
+    0.0
+    """
+    value = finite_real(name, value)
+    if value < 0:
+        raise ValueError(f"{name} must be >= 0, got {value}")
+    return value
+
+
 def positive_real(name: str, value) -> float:
     """``value`` as a float > 0."""
     if isinstance(value, bool) or not isinstance(value, Real):

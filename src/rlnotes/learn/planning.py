@@ -402,7 +402,7 @@ def dyna_q_runs(
     mazes = _mazes(maze)
     runs = _checks.positive_int("runs", runs)
     n = _per_run("planning_steps", planning_steps, runs, _checks.nonnegative_int)
-    kappa = _per_run("kappa", kappa, runs, _nonnegative_real)
+    kappa = _per_run("kappa", kappa, runs, _checks.nonnegative_real)
     return _run_rows(
         mazes,
         n,
@@ -415,13 +415,6 @@ def dyna_q_runs(
         seed=seed,
         max_steps=max_steps,
     )
-
-
-def _nonnegative_real(name: str, value) -> float:
-    value = _checks.finite_real(name, value)
-    if value < 0:
-        raise ValueError(f"{name} must be >= 0, got {value}")
-    return value
 
 
 def _per_run(name: str, value, runs: int, check) -> np.ndarray:
