@@ -24,6 +24,7 @@ from rlnotes.grading import (
     mc_visits,
     mrp_values,
     nstep_sarsa,
+    weighted_is,
 )
 from rlnotes.grading.sandbox import Limits
 
@@ -239,6 +240,52 @@ EXPECTED = {
         }),
         "hangs.py": (False, {
             "runs": "learn, predict, Q: no answer within 3 s",
+        }),
+    },
+    "weighted-is": {
+        "pure_python.py": (True, {}),
+        "numpy_ratios.py": (True, {}),
+        "inverted.py": (False, {
+            "ordinary": "Example 5.4: 30 blackjack episodes from (usable ace, 13, "
+            "dealer 2): expected V[1] = 8.0000, got 0.1250: it matches the ratios b/pi",
+            "weighted": "it matches the ratios b/pi",
+            "lower error": "weighted IS 0.448, of ordinary IS 0.074",
+        }),
+        "without_first.py": (False, {
+            "ordinary": "Example 5.5: 12 episodes of the one-state MDP: expected "
+            "V[0] = 0.3333, got 0.1667 (V = [0.3333, 0.0000], got [0.1667, 0.0000]): "
+            "it matches rho_(t+1:T-1), without the factor of A_t",
+            "weighted": "only Q(S_t, A_t) starts at t + 1",
+        }),
+        "count_weighted.py": (False, {
+            "weighted": "it is the ordinary estimate: weighted IS divides by the sum "
+            "of the ratios, not by the number of episodes",
+            "lower error": "mean squared error of weighted IS 2.289, of ordinary IS "
+            "2.289",
+        }),
+        "nonzero_ordinary.py": (False, {
+            "ordinary": "Example 5.5: 12 episodes of the one-state MDP: expected "
+            "V[0] = 0.3333, got 2.0000 (V = [0.3333, 0.0000], got [2.0000, 0.0000]): "
+            "it divides by the number of episodes with rho > 0",
+        }),
+        "ignores_gamma.py": (False, {
+            "ordinary": "chain 1 (3 states, 2 actions, 6 episodes, gamma=0.9): "
+            "expected V[1] = -0.9162, got -0.9003",
+            "weighted": "it matches gamma = 1: is gamma used?",
+        }),
+        "nan_weighted.py": (False, {
+            "weighted": "chain 1 (3 states, 2 actions, 6 episodes, gamma=0.9): "
+            "off_policy_values(episodes, pi, b, 4, 0.9, weighted=True): V = nan at "
+            "state 0, whose episodes all have rho = 0: the contract's weighted "
+            "estimate is 0",
+            "lower error": "mean squared error of weighted IS nan",
+        }),
+        "uses_package.py": (False, {
+            "own code": "the file uses rlnotes",
+        }),
+        "hangs.py": (False, {
+            "runs": "off_policy_values(episodes, pi, b, 201, 1, weighted=False): no "
+            "answer within 3 s",
         }),
     },
 }  # fmt: skip
@@ -475,3 +522,63 @@ def test_the_nstep_grader_measures_locally_what_it_measures_in_the_sandbox():
     speed = nstep_sarsa.corridor_speed(functions.LocalObjects(module.NStepSarsa))
     assert f"took {speed:.1f} steps on average" in found["speed"]
     assert speed <= nstep_sarsa.SPEED
+
+
+def test_the_weighted_is_cases_hold_what_the_contract_names():
+    """The hidden cases have rho = 0 episodes and a state that only such episodes
+    visit (weighted IS: 0 there), and every mistake the grader names changes the
+    answer of some case, each way it applies to."""
+    rows = weighted_is.cases()
+    assert [r[0] for r in rows] == [r[0] for r in weighted_is.cases()]
+    zero = [weighted_is.expected(*r[1:], True)[weighted_is.zero_weight_states(*r[1:5])]
+            for r in rows]  # fmt: skip
+    assert sum(z.size for z in zero) >= 3 and all((z == 0).all() for z in zero)
+    assert weighted_is.zero_weight_states(*rows[-1][1:5]).tolist() == [0, 0, 1, 0, 0]
+    for mistake in weighted_is.MISTAKES:
+        for weighted in (False, True):
+            if mistake in ("nonzero", "weighted") and weighted:
+                continue
+            if mistake == "ordinary" and not weighted:
+                continue
+            moved = [
+                np.abs(weighted_is.expected(*r[1:], weighted, mistake)
+                       - weighted_is.expected(*r[1:], weighted)).max() > 1e-6
+                for r in rows
+            ]  # fmt: skip
+            assert any(moved), (mistake, weighted)
+
+
+def test_weighted_is_has_the_lower_error_on_the_graders_own_episodes():
+    """*lower error* is not random (fixed episodes): the package's estimators pass
+    it by a factor of 5; ordinary IS under both names fails it; and the grader's
+    mean squared errors are the ones rlnotes.offpolicy computes from the same
+    episodes' ratios and returns."""
+
+    def reference(episodes, pi, b, n, gamma, weighted, what):
+        return weighted_is.expected(episodes, pi, b, n, gamma, weighted)
+
+    def ordinary(episodes, pi, b, n, gamma, weighted, what):
+        return weighted_is.expected(episodes, pi, b, n, gamma, False)
+
+    m_o, m_w = weighted_is.mse(reference)
+    assert m_w < m_o / 5
+    same = weighted_is.mse(ordinary)
+    assert same[0] == same[1] == m_o
+    rng = np.random.default_rng(weighted_is.SEED + 1)
+    pi, b = weighted_is.example_5_4_policies()
+    rho, G = [], []
+    for _ in range(weighted_is.RUNS):
+        batch = weighted_is.blackjack_case(weighted_is.EPISODES, rng)
+        rho.append(
+            [
+                weighted_is.episode_ratio(
+                    pi, b, np.array([x[0] for x in e]), np.array([x[1] for x in e])
+                )
+                for e in batch
+            ]
+        )
+        G.append([e[-1][2] for e in batch])  # fmt: skip
+    v = rl.experiments.example_5_4_value()
+    op = rl.offpolicy
+    for estimate, m in ((op.ordinary_is, m_o), (op.weighted_is, m_w)):
+        assert np.isclose(((estimate(rho, G)[:, -1] - v) ** 2).mean(), m, rtol=1e-12)

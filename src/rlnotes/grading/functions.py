@@ -197,9 +197,10 @@ def vector(x, digits: int = 4, shown: int = 6) -> str:
     return "[" + ", ".join(items) + more + "]"
 
 
-def answer_vector(f: Function, *args, n: int, what: str):
+def answer_vector(f: Function, *args, n: int, what: str, explain=None):
     """``f(*args)`` as a float array of ``n`` finite numbers, or the message why
-    not: ``(array, "")`` or ``(None, message)``."""
+    not: ``(array, "")`` or ``(None, message)``. ``explain(got)``, if given, may
+    say why an answer is not finite (``""``: the general message)."""
     try:
         got = f(*args, what=what)
     except (SubmissionError, BadResult) as err:
@@ -212,7 +213,8 @@ def answer_vector(f: Function, *args, n: int, what: str):
         return None, (f"{what} returned shape {got.shape}, expected ({n},): one "
                       "value per state")  # fmt: skip
     if not np.isfinite(got).all():
-        return None, f"{what} returned {vector(got)}: not finite"
+        why = explain(got) if explain is not None else ""
+        return None, why or f"{what} returned {vector(got)}: not finite"
     return got, ""
 
 

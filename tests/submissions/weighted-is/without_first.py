@@ -1,0 +1,19 @@
+"""Wrong: S&B's box for Q(s, a) copied for V: W takes the factor of A_t only after
+S_t's return is counted, so V(S_t) gets rho_(t+1:T-1) (off by one step)."""
+
+
+def off_policy_values(episodes, pi, b, n_states, gamma, weighted):
+    total, weight, count = [0.0] * n_states, [0.0] * n_states, [0] * n_states
+    for episode in episodes:
+        states = [step[0] for step in episode]
+        G, W = 0.0, 1.0
+        for t in range(len(episode) - 1, -1, -1):
+            s, a, r, _ = episode[t]
+            G = r + gamma * G
+            if s not in states[:t]:
+                total[s] += W * G
+                weight[s] += W
+                count[s] += 1
+            W *= pi[s][a] / b[s][a]
+    below = weight if weighted else count
+    return [total[s] / below[s] if below[s] > 0 else 0.0 for s in range(n_states)]
