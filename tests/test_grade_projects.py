@@ -19,6 +19,7 @@ import rlnotes as rl
 from rlnotes import grade, q_from_v
 from rlnotes.grading import (
     bandit,
+    dyna_q_plus,
     functions,
     gambler,
     mc_visits,
@@ -286,6 +287,47 @@ EXPECTED = {
         "hangs.py": (False, {
             "runs": "off_policy_values(episodes, pi, b, 201, 1, weighted=False): no "
             "answer within 3 s",
+        }),
+    },
+    "dyna-q-plus": {
+        "pure_python.py": (True, {}),
+        "numpy_agent.py": (True, {}),
+        "package_agent.py": (False, {
+            "own code": "the file uses rlnotes",
+        }),
+        "bonus_in_real.py": (False, {
+            "Q-learning": "DynaQPlus(4, 3, 0.5, 0.9, 0.1, 0, 0.5): step 1 learn(2, 0, "
+            "0.89, 1, False): expected Q[2][0] = 0.4450, got 0.6950: it matches the "
+            "bonus added to the real update",
+            "model": "expected Q[0][0] = 1.4813, got 1.5125",
+        }),
+        "tau_not_reset.py": (False, {
+            "bonus": "step 4 of the script (s, r) = (0, 0.72), (1, 0.13), (2, 0.04), "
+            "(1, 0.5), each learn(s, 0, r, 3, True): expected Q[1][0] = 0.5000, got "
+            "1.2071 (Q[s][0] = r + kappa sqrt(tau), tau the steps since (s, 0) was "
+            "last tried): it matches tau counted from the pair's first try",
+            "shortcut": "0 of 6 runs took the shortcut",
+        }),
+        "kappa_tau.py": (False, {
+            "bonus": "it matches the bonus kappa * tau: the bonus is kappa sqrt(tau)",
+            "untried actions": "expected Q[0] = [1.8600, 1.6371], got [1.8600, 2.0000]",
+        }),
+        "plain_dyna_q.py": (False, {
+            "bonus": "it matches planning without the bonus (plain Dyna-Q)",
+            "untried actions": "it matches untried actions never planned",
+            "shortcut": "0 of 6 runs took the shortcut (more than 32 goals in the "
+            "last 500 steps; at least 5)",
+        }),
+        "first_seen.py": (False, {
+            "model": "after learn(0, 0, 1.58, 1, False), learn(0, 0, 0.61, 2, True): "
+            "expected Q[0][0] = 0.6645, got 1.5132 (one state, one action: every "
+            "planning update is of this pair): it matches planning with the first "
+            "outcome seen for the pair: the model keeps the last (r, s1)",
+            "bonus": "the model keeps the last (r, s1)",
+        }),
+        "hangs.py": (False, {
+            "runs": "DynaQPlus(3, 1, 0.5, 0.9, 0, 3, 0.5): learn, Q: no answer within "
+            "3 s",
         }),
     },
 }  # fmt: skip
@@ -582,3 +624,72 @@ def test_weighted_is_has_the_lower_error_on_the_graders_own_episodes():
     op = rl.offpolicy
     for estimate, m in ((op.ordinary_is, m_o), (op.weighted_is, m_w)):
         assert np.isclose(((estimate(rho, G)[:, -1] - v) ** 2).mean(), m, rtol=1e-12)
+
+
+class _PackageDynaQPlus:
+    """rlnotes.planning.DynaQPlusAgent behind the project's API (Q as rows)."""
+
+    def __init__(self, n_states, n_actions, lr, discount, epsilon, n, kappa, seed=None):
+        self.agent = rl.planning.DynaQPlusAgent(
+            lr, discount, n_actions=n_actions, epsilon=epsilon, planning_steps=n,
+            kappa=kappa, seed=seed,
+        )  # fmt: skip
+        self.n_states = n_states
+
+    @property
+    def Q(self):
+        return [self.agent.Q.peek(s).tolist() for s in range(self.n_states)]
+
+    def predict(self, s):
+        return self.agent.predict(s)
+
+    def learn(self, s, a, r, s1, t):
+        self.agent.learn(s, a, r, s1, t)
+
+
+def test_the_dyna_q_plus_rules_are_the_packages_agent():
+    """The grader's expected Q (its replays and closed forms) are what
+    rl.planning.DynaQPlusAgent computes: every rule criterion passes for it."""
+    found = list(dyna_q_plus.criteria(functions.LocalObjects(_PackageDynaQPlus)))
+    rules = [o for o in found if o.name != "shortcut"]
+    assert [o.name for o in rules] == [
+        "Q-learning",
+        "model",
+        "bonus",
+        "untried actions",
+    ]
+    assert all(o.passed for o in found), [o.notes for o in found if not o.passed]
+
+
+def test_the_dyna_q_plus_mistakes_differ_from_the_rule():
+    """Every wrong variant the grader names changes a scripted answer."""
+    rng = np.random.default_rng(0)
+    script = dyna_q_plus.model_script(rng)
+    right = dyna_q_plus.model_values(script, 3, 0.5, 0.9)
+    assert dyna_q_plus.model_values(script, 3, 0.5, 0.9, "first seen") != right
+    script = dyna_q_plus.bonus_script(rng)
+    right = dyna_q_plus.bonus_values(script, 0.5)
+    for mistake in ("no bonus", "kappa tau", "tau since first try", "tau since start",
+                    "first seen"):  # fmt: skip
+        wrong = dyna_q_plus.bonus_values(script, 0.5, mistake)
+        assert any(
+            np.abs(w - g).max() > 1e-3 for w, g in zip(wrong, right, strict=True)
+        ), mistake
+    for mistake in ("untried not planned", "untried terminal", "untried no bonus"):
+        assert dyna_q_plus.untried_value(3, 1.0, 0.5, 0.5, mistake) != (
+            dyna_q_plus.untried_value(3, 1.0, 0.5, 0.5)
+        )
+
+
+def test_the_dyna_q_plus_grader_measures_locally_what_it_measures_in_the_sandbox():
+    """benchmarks/grade_dyna_q_plus.py calibrates with LocalObjects: the same
+    agents, seeded alike, reach the goals the sandboxed grader reports."""
+    path = SUBMISSIONS / "dyna-q-plus" / "pure_python.py"
+    report = functions.grade(grade.PROJECTS["dyna-q-plus"], path)
+    found = {c.name: c.detail for c in report.criteria}
+    spec = importlib.util.spec_from_file_location("pure_python", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    result = dyna_q_plus.shortcut(functions.LocalObjects(module.DynaQPlus))
+    assert f"goals {result['goals']}" in found["shortcut"]
+    assert sum(g > dyna_q_plus.MOST for g in result["goals"]) >= dyna_q_plus.NEED

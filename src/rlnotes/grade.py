@@ -17,6 +17,7 @@ import sys
 
 from .grading import (
     bandit,
+    dyna_q_plus,
     functions,
     gambler,
     mc_visits,
@@ -42,6 +43,7 @@ PROJECTS = {
         nstep_sarsa.PROJECT,
         bandit.PROJECT,
         weighted_is.PROJECT,
+        dyna_q_plus.PROJECT,
     ]
 }
 
