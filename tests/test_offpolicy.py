@@ -101,31 +101,62 @@ def test_example_5_5_returns_distribution():
     assert op.weighted_is(rho, G)[-1] == 1.0
 
 
+def test_example_5_5_block_sums_match_the_episodes():
+    # blocks of one and two episodes: the exact distribution of rho G and its sums;
+    # exact_lengths=1 sends every all-left episode of length >= 2 through the tail
+    p = {2.0**k: 0.45 ** (k - 1) * 0.05 for k in range(1, 12)}
+    pair = {4.0: 2 * p[4.0] * 10 / 11 + p[2.0] ** 2, 6.0: 2 * p[2.0] * p[4.0]}
+    for exact in (1, 60):
+        total, hits = experiments.example_5_5_block_sums(
+            np.ones(400_000, dtype=int), seed=3, exact_lengths=exact
+        )
+        assert set(np.unique(hits)) == {0, 1} and np.all((total > 0) == (hits > 0))
+        for value, prob in list(p.items())[:4]:
+            assert np.mean(total == value) == pytest.approx(prob, abs=2e-3)
+        two, _ = experiments.example_5_5_block_sums(
+            np.full(400_000, 2), seed=4, exact_lengths=exact
+        )
+        for value, prob in pair.items():
+            assert np.mean(two == value) == pytest.approx(prob, abs=2e-3)
+    with pytest.raises(ValueError, match="sizes"):
+        experiments.example_5_5_block_sums([1.5])
+    with pytest.raises(ValueError, match="exact_lengths"):
+        experiments.example_5_5_block_sums([1], exact_lengths=0)
+
+
+def test_example_5_5_block_sums_of_many_episodes():
+    # 10^8 episodes in one block: about 1/11 of them all-left, rho G summing to
+    # the number of all-left episodes of length k times 2^k
+    total, hits = experiments.example_5_5_block_sums([10**8] * 20, seed=5)
+    assert np.abs(hits / 10**8 - 1 / 11).max() < 1e-4  # sd 2.9e-5
+    assert np.all(total >= 2 * hits) and np.median(total) / 10**8 < 1.0
+
+
 def test_figure_5_4_ordinary_is_far_from_one():
     n, o, w = experiments.figure_5_4(runs=10, episodes=100_000, seed=0)
-    assert n[0] == 1 and n[-1] == 100_000
+    assert n[0] == 1 and n[-1] == 100_000 and np.all(n[:100] == np.arange(1, 101))
     assert np.all(w[:, -1] == 1.0)
     assert np.abs(o[:, -1] - 1).max() > 0.05  # after 10^5 episodes: not converged
 
 
 def test_figure_5_4_weighted_settles_at_the_first_all_left_episode():
     # the chapter prints, per run, the episode from which weighted IS is exactly 1:
-    # it must be the run's first episode with rho > 0, not the next plotted count
+    # it must be the run's first episode with rho > 0, whose block is that episode
     n, o, w = experiments.figure_5_4(runs=10, episodes=1000, seed=0)
-    rng = np.random.default_rng(0)  # figure_5_4 samples run after run from it
-    for row in w:
-        rho, G = experiments.example_5_5_returns(1000, rng)
-        first = int(np.argmax(rho > 0)) + 1
-        assert n[(row == 1.0).argmax()] == first
-        assert np.all(row[n >= first] == 1.0) and np.all(row[n < first] == 0.0)
+    for row, est in zip(w, o, strict=True):
+        first = n[(row == 1.0).argmax()]
+        assert first <= 100 and np.all(row[n >= first] == 1.0)
+        assert np.all(row[n < first] == 0.0) and np.all(est[n < first] == 0.0)
+        assert est[n == first][0] * first in 2.0 ** np.arange(1, 60)
 
 
 def test_figure_5_4_published_numbers():
-    # the chapter's Figure 5.4 cell: ten runs of a million episodes, seed 0
-    n, o, w = experiments.figure_5_4(runs=10, episodes=1_000_000, seed=0)
-    assert (round(o[:, -1].min(), 3), round(o[:, -1].max(), 3)) == (0.718, 1.317)
+    # the chapter's Figure 5.4 cell: S&B's ten runs of 10^8 episodes, seed 0
+    n, o, w = experiments.figure_5_4(runs=10, episodes=10**8, seed=0)
+    assert n[-1] == 10**8
+    assert (round(o[:, -1].min(), 3), round(o[:, -1].max(), 3)) == (0.851, 1.034)
     settled = n[(w == 1.0).argmax(axis=1)].tolist()
-    assert settled == [7, 8, 2, 4, 3, 4, 1, 3, 6, 27]
+    assert settled == [3, 28, 11, 3, 4, 5, 12, 9, 29, 13]
 
 
 # --- off-policy MC control on blackjack -------------------------------------------

@@ -3,7 +3,8 @@ Figures 5.3 and 5.4, and the n-step off-policy study of chapter 7.
 
 - :func:`example_5_4_value` and :func:`figure_5_3`: both importance-sampling
   estimators of one blackjack state's value (:class:`ISRuns`);
-- :func:`example_5_5_returns` and :func:`figure_5_4`: the one-state MDP of
+- :func:`example_5_5_returns`, :func:`example_5_5_block_sums` and
+  :func:`figure_5_4`: the one-state MDP of
   Example 5.5 (:func:`rlnotes.envs.examples.infinite_variance`), where ordinary
   importance sampling has infinite variance;
 - :func:`off_policy_study`: tree backup against IS n-step SARSA on a tabular MDP,
@@ -33,6 +34,7 @@ from ..mdp.models import MDP, check_policy, q_from_v
 __all__ = [
     "ISRuns",
     "example_5_4_value",
+    "example_5_5_block_sums",
     "example_5_5_returns",
     "figure_5_3",
     "figure_5_4",
@@ -124,17 +126,60 @@ def example_5_5_returns(shape, seed=None) -> tuple[np.ndarray, np.ndarray]:
     return np.where(left, 2.0**T, 0.0), left.astype(float)
 
 
+def example_5_5_block_sums(
+    sizes, seed=None, exact_lengths: int = 60
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(sum of rho G, number of all-left episodes)`` over blocks of ``sizes``
+    episodes of Example 5.5, drawn without playing the episodes.
+
+    An episode is all-left with +1 and length ``k`` with probability
+    ``0.05 * 0.45^(k - 1)`` (then ``rho G = 2^k``), and otherwise has
+    ``rho G = 0`` (:func:`example_5_5_returns`). So the counts of each length in a
+    block of ``m`` episodes are multinomial, and the block's sum is
+    ``sum_k 2^k N_k``: one multinomial draw per block, exact whatever ``m``.
+    All-left episodes longer than ``exact_lengths`` form one more class; their
+    lengths are ``exact_lengths`` plus a geometric(0.55) each (the length is
+    memoryless), drawn one by one. ``sizes``: an array of block sizes (any
+    shape, e.g. (runs, blocks)); ``seed``: an int, ``None`` or a Generator.
+
+    >>> total, hits = example_5_5_block_sums([[1, 10**8]], seed=0)
+    >>> hits.shape, bool(total[0, 0] in (0.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0))
+    ((1, 2), True)
+    >>> 8_000_000 < hits[0, 1] < 10_000_000  # about 10^8 / 11
+    np.True_
+    """
+    sizes = np.asarray(sizes)
+    if sizes.dtype.kind not in "iu" or np.any(sizes < 0):
+        raise ValueError(f"sizes must be non-negative integers, got {sizes!r}")
+    K = _checks.positive_int("exact_lengths", exact_lengths)
+    rng = np.random.default_rng(seed)
+    k = np.arange(1, K + 1)
+    p = np.r_[0.05 * 0.45 ** (k - 1), 0.45**K / 11, 10 / 11]  # sums to 1
+    counts = rng.multinomial(sizes.astype(np.int64), p)  # sizes.shape + (K + 2,)
+    total = counts[..., :K] @ 2.0**k
+    longer = counts[..., K].ravel()
+    if longer.any():  # rare: with K = 60, about 10^-23 per episode
+        T = K + rng.geometric(0.55, int(longer.sum()))
+        flat = total.reshape(-1)
+        np.add.at(flat, np.repeat(np.arange(flat.size), longer), 2.0**T)
+        total = flat.reshape(total.shape)
+    return total, counts[..., : K + 1].sum(axis=-1)
+
+
 def figure_5_4(
-    runs: int = 10, episodes: int = 1_000_000, seed: int | None = 0, points: int = 200
+    runs: int = 10, episodes: int = 10**8, seed: int | None = 0, points: int = 200
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """S&B Figure 5.4: ordinary (and weighted) IS estimates of ``v_pi(s) = 1`` in
-    Example 5.5 over ``episodes`` episodes, ``runs`` runs.
+    Example 5.5 over ``episodes`` episodes, ``runs`` runs (S&B's: 10 runs of
+    ``10^8``).
 
     Returns ``(n, ordinary, weighted)``: the episode counts ``n`` (every count up
     to 100, then about ``points`` spaced evenly on a log axis) and the
-    (runs, len(n)) estimates after them. With every early count present, the first
-    ``n`` at which ``weighted`` is 1 is the run's first all-left episode (if that
-    comes within 100 episodes, as it does but with probability ``(10/11)^100``).
+    (runs, len(n)) estimates after them. The episodes between two counts are one
+    block of :func:`example_5_5_block_sums`, so the cost does not grow with
+    ``episodes``. With every early count present, the first ``n`` at which
+    ``weighted`` is 1 is the run's first all-left episode (if that comes within
+    100 episodes, as it does but with probability ``(10/11)^100``).
 
     >>> n, o, w = figure_5_4(runs=2, episodes=1000, seed=0, points=10)
     >>> o.shape, n[-3:].tolist(), bool(np.all(w[:, -1] == 1.0))
@@ -145,12 +190,11 @@ def figure_5_4(
     points = _checks.positive_int("points", points)
     early = np.arange(1, min(episodes, 100) + 1)
     n = np.unique(np.r_[early, np.geomspace(1, episodes, points).round()].astype(int))
-    rng = np.random.default_rng(seed)
-    ordinary, weighted = np.empty((runs, len(n))), np.empty((runs, len(n)))
-    for i in range(runs):  # one run at a time: 10^6 episodes a run
-        rho, G = example_5_5_returns(episodes, rng)
-        ordinary[i] = ordinary_is(rho, G)[n - 1]
-        weighted[i] = weighted_is(rho, G)[n - 1]
+    blocks = np.broadcast_to(np.diff(n, prepend=0), (runs, n.size))
+    total, _ = example_5_5_block_sums(blocks, seed)
+    ordinary = total.cumsum(axis=1) / n  # eq. 5.5: divided by episodes, not blocks
+    # every G with rho > 0 is 1, so a block acts as one episode with rho = its sum
+    weighted = weighted_is(total, np.ones_like(total))
     return n, ordinary, weighted
 
 
