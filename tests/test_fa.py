@@ -130,14 +130,14 @@ def test_n_step_sweep_is_u_shaped(walk_values):
 
 
 def test_n_step_sweep_chapter_13_numbers(walk_values):
-    """Chapter 13's Figure 9.2 (right) sweep, 20 runs, seed 0: lowest error 0.290
-    at n = 4, alpha = 0.4; n = 1 at its best 0.353."""
+    """Chapter 13's Figure 9.2 (right) sweep, S&B's 100 runs, seed 0: lowest error
+    0.290 at n = 4, alpha = 0.4; n = 1 at its best 0.352."""
     _, v = walk_values
     ns = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512)
-    err = fa.n_step_td_sweep(ns, np.linspace(0.0, 1.0, 11), v, runs=20, seed=0)
+    err = fa.n_step_td_sweep(ns, np.linspace(0.0, 1.0, 11), v, runs=100, seed=0)
     assert np.unravel_index(err.argmin(), err.shape) == (2, 4)
     assert err.min() == pytest.approx(0.290, abs=5e-4)
-    assert err[0].min() == pytest.approx(0.353, abs=5e-4)
+    assert err[0].min() == pytest.approx(0.352, abs=5e-4)
 
 
 def test_bases_shapes_and_errors():
@@ -241,15 +241,17 @@ def test_sarsa_mountain_car_learns():
 
 
 def test_sarsa_mountain_car_chapter_13_table():
-    """Chapter 13's Figure 10.2 table (5 runs of 100 episodes, seed 0): mean steps
-    of episodes 1 and 100 per alpha, and the slowest run's 41 048 steps."""
+    """Chapter 13's Figure 10.2 table (10 runs of S&B's 500 episodes, seed 0): mean
+    steps of episodes 1, 100 and 500 per alpha (printed rounded), and the slowest
+    run's 102 859 steps."""
     out = fa.sarsa_mountain_car(
-        (0.1 / 8, 0.2 / 8, 0.5 / 8), runs=5, episodes=100, seed=0
+        (0.1 / 8, 0.2 / 8, 0.5 / 8), runs=10, episodes=500, seed=0
     )
     mean = out.steps.mean(axis=1)
-    np.testing.assert_allclose(mean[:, 0], [3697, 2903, 1593], atol=0.5)
-    np.testing.assert_allclose(mean[:, 99], [207, 156, 146], atol=0.5)
-    assert out.steps.sum(axis=2).max() == 41_048
+    np.testing.assert_allclose(mean[:, 0], [3273.1, 2516.7, 1451.7], atol=0.01)
+    np.testing.assert_allclose(mean[:, 99], [224.3, 169.5, 142.0], atol=0.01)
+    np.testing.assert_allclose(mean[:, 499], [140.2, 121.5, 114.1], atol=0.01)
+    assert out.steps.sum(axis=2).max() == 102_859
 
 
 def test_linear_sarsa_agent_api():
