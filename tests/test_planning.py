@@ -282,13 +282,13 @@ def test_runner_matches_the_agents_on_the_blocking_maze():
 
 
 def test_figure_8_4_dyna_q_plus_recovers_more_often():
-    # The chapter's Figure 8.4 (20 runs, seed 0): 2000 steps after the change
-    # nearly all Dyna-Q+ greedy paths take the new 16-step path (printed: 19 of
-    # 20), far fewer of Dyna-Q's (printed: 8), and Dyna-Q+ ends with more reward.
-    out = rl.experiments.figure_8_4(runs=20, seed=0)
+    # The chapter's Figure 8.4 (100 runs, seed 0): 2000 steps after the change
+    # most Dyna-Q+ greedy paths take the new 16-step path (printed: 78 of 100),
+    # fewer than half of Dyna-Q's (printed: 39), and Dyna-Q+ ends with more reward.
+    out = rl.experiments.figure_8_4(runs=100, seed=0)
     after = rl.examples.blocking_maze(changed=True)
     found = {k: int((v.path_lengths(after) <= 16).sum()) for k, v in out.items()}
-    assert found == {"Dyna-Q": 8, "Dyna-Q+": 19}
+    assert found == {"Dyna-Q": 39, "Dyna-Q+": 78}
     total = {k: v.rewards.sum(axis=1).mean() for k, v in out.items()}
     assert total["Dyna-Q+"] > 1.5 * total["Dyna-Q"]
 
