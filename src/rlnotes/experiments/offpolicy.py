@@ -143,10 +143,10 @@ def example_5_5_block_sums(
     shape, e.g. (runs, blocks)); ``seed``: an int, ``None`` or a Generator.
 
     >>> total, hits = example_5_5_block_sums([[1, 10**8]], seed=0)
-    >>> hits.shape, bool(total[0, 0] in (0.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0))
-    ((1, 2), True)
-    >>> 8_000_000 < hits[0, 1] < 10_000_000  # about 10^8 / 11
-    np.True_
+    >>> total.shape, int(hits[0, 0]) in (0, 1), bool(total[0, 1] >= 2 * hits[0, 1])
+    ((1, 2), True, True)
+    >>> bool(8_000_000 < hits[0, 1] < 10_000_000)  # about 10^8 / 11 all-left
+    True
     """
     sizes = np.asarray(sizes)
     if sizes.dtype.kind not in "iu" or np.any(sizes < 0):
@@ -158,7 +158,7 @@ def example_5_5_block_sums(
     counts = rng.multinomial(sizes.astype(np.int64), p)  # sizes.shape + (K + 2,)
     total = counts[..., :K] @ 2.0**k
     longer = counts[..., K].ravel()
-    if longer.any():  # rare: with K = 60, about 10^-23 per episode
+    if longer.any():  # rare: with K = 60, about 10^-22 per episode
         T = K + rng.geometric(0.55, int(longer.sum()))
         flat = total.reshape(-1)
         np.add.at(flat, np.repeat(np.arange(flat.size), longer), 2.0**T)
