@@ -240,6 +240,7 @@ def test_sarsa_mountain_car_learns():
     assert ctg.shape == (2, 2) and (ctg >= 0).all()
 
 
+@pytest.mark.timeout(300)  # 10 x 500 episodes: 87 s measured at load 14
 def test_sarsa_mountain_car_chapter_13_table():
     """Chapter 13's Figure 10.2 table (10 runs of S&B's 500 episodes, seed 0): mean
     steps of episodes 1, 100 and 500 per alpha (printed rounded), and the slowest
