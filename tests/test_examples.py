@@ -375,6 +375,68 @@ def test_windy_gridworld():
     assert V[mdp.index((3, 0))] == -15.0
 
 
+def test_windy_gridworld_with_kings_moves():
+    # S&B Exercise 6.9: the diagonals too; a move off the grid is one blocked move
+    mdp = examples.windy_gridworld(moves="king")
+    assert mdp.actions == grid.KING_ACTIONS and len(mdp.actions) == 8
+    assert transitions(mdp, (3, 6), "up-right") == {(0, 7): (1.0, -1.0)}
+    assert transitions(mdp, (6, 0), "down-right") == {(6, 0): (1.0, -1.0)}
+    # from column 8 (wind 1) up-left: the move to (0, 7), then the top edge
+    assert transitions(mdp, (1, 8), "up-left") == {(0, 7): (1.0, -1.0)}
+    assert transitions(mdp, (4, 6), "down-left") == {(3, 5): (1.0, -1.0)}  # wind 2
+    V = dp.policy_iteration(mdp).V
+    assert V[mdp.index((3, 0))] == -7.0  # S&B's answer: 7 steps
+    with_stay = examples.windy_gridworld(moves="king+stay")
+    assert with_stay.actions[-1] == "stay"
+    assert transitions(with_stay, (3, 6), "stay") == {(1, 6): (1.0, -1.0)}  # blown
+    assert transitions(with_stay, (3, 0), "stay") == {(3, 0): (1.0, -1.0)}
+    assert dp.policy_iteration(with_stay).V[mdp.index((3, 0))] == -7.0
+
+
+def test_windy_gridworld_with_stochastic_wind():
+    # S&B Exercise 6.10: a windy column pushes its wind +-1, a third each
+    mdp = examples.windy_gridworld(moves="king", stochastic=True)
+    third = 1 / 3
+    assert transitions(mdp, (3, 6), "right") == {
+        (0, 7): (third, -1.0),
+        (1, 7): (third, -1.0),
+        (2, 7): (third, -1.0),
+    }
+    assert transitions(mdp, (3, 1), "right") == {(3, 2): (1.0, -1.0)}  # calm
+    # wind 1 at the top edge: pushes 1 and 2 both stop at row 0
+    top = transitions(mdp, (1, 3), "right")
+    assert top == {(0, 4): (2 * third, -1.0), (1, 4): (third, -1.0)}
+    # into the goal with one of the three pushes (goal (3, 7) from (4, 8), wind 1)
+    assert transitions(mdp, (4, 8), "left") == {
+        (4, 7): (third, -1.0),
+        (3, 7): (third, -1.0),
+        (2, 7): (third, -1.0),
+    }
+    np.testing.assert_allclose(mdp.P.sum(axis=2), 1.0)
+    start = mdp.index((3, 0))
+    V = dp.policy_iteration(mdp).V
+    np.testing.assert_allclose(-V[start], 11.8198079561, atol=1e-9)
+    np.testing.assert_allclose(dp.value_iteration(mdp).V[start], V[start], atol=1e-6)
+    four = examples.windy_gridworld(stochastic=True)
+    np.testing.assert_allclose(
+        -dp.policy_iteration(four).V[start], 20.6282578875, atol=1e-9
+    )
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "match"),
+    [
+        (dict(moves="queen"), ValueError, "moves must be one of"),
+        (dict(moves=8), ValueError, "moves must be one of"),
+        (dict(stochastic_wind=1), TypeError, "stochastic_wind must be True or False"),
+        (dict(moves="king", slip=0.1), ValueError, "slip is defined for the four"),
+    ],
+)
+def test_build_refuses_bad_moves_and_wind_options(kwargs, error, match):
+    with pytest.raises(error, match=match):
+        grid.build("S.+", terminals={"+": 1.0}, **kwargs)
+
+
 @pytest.mark.parametrize("make", ALL_EXAMPLES)
 def test_each_call_returns_a_fresh_model(make):
     assert make() is not make()
@@ -532,6 +594,30 @@ BUILD_CASES = [
         ),
     ),
     ("S..\n.#.\n..+", dict(terminals={"+": 1.0}, slip=1.0, step_reward=-0.3)),
+    (
+        examples.WINDY_GRIDWORLD_MAP,
+        dict(
+            step_reward=-1.0,
+            terminals={"G": -1.0},
+            wind=examples.WINDY_GRIDWORLD_WIND,
+            moves="king+stay",
+            stochastic_wind=True,
+        ),
+    ),
+    # slip and a stochastic wind together: 3 x 3 outcomes, some merged
+    (
+        "S..\n#..\n.-+",
+        dict(
+            slip=0.4,
+            wind=(1, 2, 1),
+            stochastic_wind=True,
+            terminals={"+": 1.0, "-": -1.0},
+        ),
+    ),
+    (
+        "S#.\n.#.\n..+",
+        dict(terminals={"+": 1.0}, moves="king", off_grid_reward=-2.0, wind=(0, 1, 0)),
+    ),
 ]
 
 
@@ -546,9 +632,8 @@ def test_vectorised_build_equals_the_outcomes_loop(text_map, kwargs):
         teleports=kwargs.get("teleports"),
         wind=kwargs.get("wind"),
     )
-    rules = {
-        k: kwargs[k] for k in ("step_reward", "off_grid_reward", "slip") if k in kwargs
-    }
+    names = ("step_reward", "off_grid_reward", "slip", "stochastic_wind")
+    rules = {k: kwargs[k] for k in names if k in kwargs}
     S, A = mdp.n_states, mdp.n_actions
     P, R, total = np.zeros((S, A, S)), np.zeros((S, A)), np.zeros((S, A, S))
     index = {cell: i for i, cell in enumerate(mdp.states)}
@@ -556,7 +641,7 @@ def test_vectorised_build_equals_the_outcomes_loop(text_map, kwargs):
         if mdp.terminal[s]:
             P[s, :, s] = 1.0
             continue
-        for a, action in enumerate(grid.ACTIONS):
+        for a, action in enumerate(mdp.actions):
             for p, nxt, r in grid.outcomes(layout, cell, action, **rules):
                 P[s, a, index[nxt]] += p
                 R[s, a] += p * r

@@ -312,19 +312,39 @@ S......G..
 WINDY_GRIDWORLD_WIND = (0, 0, 0, 1, 1, 1, 2, 2, 1, 0)
 
 
-def windy_gridworld(gamma: float = 1.0) -> GridMDP:
-    """Sutton & Barto's windy gridworld (Example 6.5).
+def windy_gridworld(
+    gamma: float = 1.0, *, moves: str = "four", stochastic: bool = False
+) -> GridMDP:
+    """Sutton & Barto's windy gridworld (Example 6.5, Exercises 6.9 and 6.10).
 
     7 rows x 10 columns, start ``(3, 0)``, goal ``(3, 7)``; the wind of the column
     the agent leaves pushes it up ``(0, 0, 0, 1, 1, 1, 2, 2, 1, 0)`` cells (never
     off the grid). Every step pays -1 until the goal; gamma 1 (undiscounted). The
     shortest path takes 15 steps, so ``V*(start) = -15``.
+
+    ``moves="king"`` gives king's moves (the diagonals too, Exercise 6.9),
+    ``"king+stay"`` a ninth action that stays, still blown by the wind (see
+    :data:`rlnotes.envs.grid.ACTION_SETS`); ``stochastic=True`` makes the push of a
+    windy column vary by one cell up or down, each a third of the time (Exercise
+    6.10). The rules are :func:`rlnotes.envs.grid.build`'s.
+
+    Examples
+    --------
+    >>> from rlnotes.mdp import dp
+    >>> def shortest(mdp):  # reward -1 per step: minus V* is the expected length
+    ...     return -float(dp.policy_iteration(mdp).V[mdp.index((3, 0))])
+    >>> shortest(windy_gridworld()), shortest(windy_gridworld(moves="king"))
+    (15.0, 7.0)
+    >>> round(shortest(windy_gridworld(moves="king", stochastic=True)), 4)
+    11.8198
     """
     return build(
         WINDY_GRIDWORLD_MAP,
         step_reward=-1.0,
         terminals={"G": -1.0},
         wind=WINDY_GRIDWORLD_WIND,
+        stochastic_wind=stochastic,
+        moves=moves,
         gamma=gamma,
     )
 

@@ -13,17 +13,23 @@ it to the character of its destination and the reward of the jump). A teleport's
 destination character marks a free cell and must appear exactly once.
 
 Dynamics (:func:`build`). The actions are ``ACTIONS = ("up", "down", "right",
-"left")``, Sutton & Barto's order, the same for every grid in the package. From a
-non-terminal cell:
+"left")``, Sutton & Barto's order, the same for every grid in the package;
+``moves="king"`` adds the four diagonal moves (``KING_ACTIONS``, S&B Exercise
+6.9) and ``moves="king+stay"`` a ninth action, ``"stay"``. From a non-terminal
+cell:
 
 1. a teleport cell sends the agent to its destination whatever the action, with the
    teleport's reward (S&B Example 3.5);
 2. otherwise the agent moves in the chosen direction with probability ``1 - slip``
    and in each perpendicular direction with probability ``slip / 2`` (the slippery
    floor of Russell & Norvig's 4x3 world);
-3. a move off the grid or into a wall leaves the agent in place;
+3. a move off the grid or into a wall leaves the agent in place (a diagonal move
+   too: it is one move, not one per axis);
 4. then the wind of the column the agent left pushes it ``wind[col]`` cells up,
-   stopping at the top edge or a wall (S&B Example 6.5);
+   stopping at the top edge or a wall (S&B Example 6.5); with
+   ``stochastic_wind`` a windy column (``wind[col] > 0``) pushes ``wind[col] - 1``,
+   ``wind[col]`` or ``wind[col] + 1`` cells, each with probability 1/3, and a calm
+   column does not push (S&B Exercise 6.10);
 5. the reward of the move is the reward of the terminal cell entered, else
    ``off_grid_reward`` if the move was blocked, else ``step_reward``.
 
@@ -52,6 +58,8 @@ from ..mdp.models import MDP
 
 __all__ = [
     "ACTIONS",
+    "ACTION_SETS",
+    "KING_ACTIONS",
     "MOVES",
     "GridLayout",
     "GridMDP",
@@ -63,9 +71,25 @@ __all__ = [
 
 #: The actions of every grid world, in Sutton & Barto's order {up, down, right, left}.
 ACTIONS = ("up", "down", "right", "left")
+#: King's moves (S&B Exercise 6.9): the four, then the diagonals clockwise.
+KING_ACTIONS = (*ACTIONS, "up-right", "down-right", "down-left", "up-left")
+#: The action tuple of each ``moves`` option of :func:`build`.
+ACTION_SETS = MappingProxyType(
+    {"four": ACTIONS, "king": KING_ACTIONS, "king+stay": (*KING_ACTIONS, "stay")}
+)
 #: The ``(d_row, d_col)`` of each action; row 0 is the top row, so "up" is -1.
 MOVES = MappingProxyType(
-    {"up": (-1, 0), "down": (1, 0), "right": (0, 1), "left": (0, -1)}
+    {
+        "up": (-1, 0),
+        "down": (1, 0),
+        "right": (0, 1),
+        "left": (0, -1),
+        "up-right": (-1, 1),
+        "down-right": (1, 1),
+        "down-left": (1, -1),
+        "up-left": (-1, -1),
+        "stay": (0, 0),
+    }
 )
 _PERPENDICULAR = {
     "up": ("right", "left"),
@@ -271,33 +295,44 @@ def outcomes(
     step_reward: float = 0.0,
     off_grid_reward: float | None = None,
     slip: float = 0.0,
+    stochastic_wind: bool = False,
 ) -> list[tuple[float, Cell, float]]:
     """The possible results ``(probability, next cell, reward)`` of one action.
 
     The single loop of grid dynamics (rules 1-5 of the module docstring); a
     terminal cell is not special-cased here, :func:`build` makes it absorbing.
+    Outcomes are listed per direction, then per push of the wind; two outcomes
+    may share a next cell.
     """
     if off_grid_reward is None:
         off_grid_reward = step_reward
     if cell in layout.teleports:
         destination, reward = layout.teleports[cell]
         return [(1.0, destination, reward)]
-    side = _PERPENDICULAR[action]
-    directions = [(action, 1.0 - slip), (side[0], slip / 2), (side[1], slip / 2)]
+    directions = [(action, 1.0 - slip)]
+    if slip != 0:
+        side = _PERPENDICULAR[action]
+        directions += [(side[0], slip / 2), (side[1], slip / 2)]
+    wind = layout.wind[cell[1]]
+    pushes = [(wind, 1.0)]
+    if stochastic_wind and wind > 0:
+        pushes = [(wind + k, 1.0 / 3.0) for k in (-1, 0, 1)]
     result = []
     for direction, p in directions:
         if p == 0:
             continue
-        nxt, blocked = _slide(layout, cell, *MOVES[direction])
-        for _ in range(layout.wind[cell[1]]):
-            nxt, _ = _slide(layout, nxt, -1, 0)
-        if nxt in layout.terminals:
-            reward = layout.terminals[nxt]
-        elif blocked:
-            reward = off_grid_reward
-        else:
-            reward = step_reward
-        result.append((p, nxt, reward))
+        moved, blocked = _slide(layout, cell, *MOVES[direction])
+        for push, q in pushes:
+            nxt = moved
+            for _ in range(push):
+                nxt, _ = _slide(layout, nxt, -1, 0)
+            if nxt in layout.terminals:
+                reward = layout.terminals[nxt]
+            elif blocked:
+                reward = off_grid_reward
+            else:
+                reward = step_reward
+            result.append((p * q, nxt, reward))
     return result
 
 
@@ -440,6 +475,8 @@ def build(
     off_grid_reward: float | None = None,
     slip: float = 0.0,
     wind: Sequence[int] | None = None,
+    stochastic_wind: bool = False,
+    moves: str = "four",
     gamma: float = 1.0,
 ) -> GridMDP:
     """The MDP of a grid world (see the module docstring for the rules).
@@ -453,8 +490,21 @@ def build(
     off_grid_reward : float, optional
         Reward of a move blocked by the edge or a wall (default ``step_reward``).
     slip : float in [0, 1]
-        Probability of moving perpendicular to the chosen direction (half each side).
+        Probability of moving perpendicular to the chosen direction (half each side);
+        only with the four moves.
+    stochastic_wind : bool
+        A windy column's push varies by one cell either way (rule 4).
+    moves : "four", "king" or "king+stay"
+        The actions: :data:`ACTION_SETS`.
     gamma : float in [0, 1]
+
+    Examples
+    --------
+    >>> mdp = build("S.+", terminals={"+": 1.0}, moves="king+stay")
+    >>> mdp.actions[4:]
+    ('up-right', 'down-right', 'down-left', 'up-left', 'stay')
+    >>> float(mdp.P[0, mdp.actions.index("up-right"), 0])  # off the grid: stays
+    1.0
     """
     layout = parse(text_map, terminals=terminals, teleports=teleports, wind=wind)
     step_reward = _reward("step_reward", step_reward)
@@ -463,36 +513,56 @@ def build(
     slip = _reward("slip", slip)
     if not 0.0 <= slip <= 1.0:
         raise ValueError(f"slip must be in [0, 1], got {slip}")
+    if not isinstance(stochastic_wind, bool):
+        raise TypeError(
+            f"stochastic_wind must be True or False, got {stochastic_wind!r}"
+        )
+    if not isinstance(moves, str) or moves not in ACTION_SETS:
+        raise ValueError(f"moves must be one of {list(ACTION_SETS)}, got {moves!r}")
+    if slip != 0 and moves != "four":
+        raise ValueError(
+            f"slip is defined for the four moves only, not moves={moves!r}"
+        )
     cells = layout.cells
-    P, R, reward, terminal = _dynamics(layout, step_reward, off_grid_reward, slip)
+    P, R, reward, terminal = _dynamics(
+        layout, step_reward, off_grid_reward, slip, stochastic_wind, ACTION_SETS[moves]
+    )
     return GridMDP(
         P,
         R,
         gamma,
         states=cells,
-        actions=ACTIONS,
+        actions=ACTION_SETS[moves],
         terminal=terminal,
         layout=layout,
         reward=_Aligned(reward),
     )
 
 
-def _dynamics(layout: GridLayout, step_reward, off_grid_reward, slip):
+def _dynamics(
+    layout: GridLayout,
+    step_reward,
+    off_grid_reward,
+    slip,
+    stochastic_wind=False,
+    actions=ACTIONS,
+):
     """Rules 1-5 of the module docstring for every cell and action at once.
 
     The vectorised twin of :func:`outcomes`, with the same arithmetic in the same
     order (``P[s, a, s'] += p`` and ``R[s, a] += p r`` per outcome), so the numbers
     are those of the loop; returns the CSR arrays of ``P``, ``R``, the reward data
     aligned with ``P``'s entries and the terminal mask. Each ``(s, a)`` has up to
-    three outcomes ("slots", in the loop's order); they are sorted by next state
-    and equal next states merged, all as whole-column numpy operations.
+    three directions times three pushes of the wind ("slots", in the loop's
+    order); they are sorted by next state and equal next states merged, all as
+    whole-column numpy operations.
     """
     if off_grid_reward is None:
         off_grid_reward = step_reward
     n_rows, n_cols = layout.shape
     wall = _char_array(layout.rows) == WALL
     rr, cc = np.nonzero(~wall)
-    S, A = len(rr), len(ACTIONS)
+    S, A = len(rr), len(actions)
     index = np.full((n_rows, n_cols), -1, dtype=np.int64)
     index[rr, cc] = np.arange(S)
     exit_reward = np.full((n_rows, n_cols), np.nan)
@@ -500,6 +570,9 @@ def _dynamics(layout: GridLayout, step_reward, off_grid_reward, slip):
         exit_reward[r, c] = value
     terminal = ~np.isnan(exit_reward[rr, cc])
     wind = np.asarray(layout.wind, dtype=np.int64)[cc]
+    # the pushes of the wind, as in outcomes(): one, or three in a windy column
+    calm = wind == 0
+    offsets = (-1, 0, 1) if stochastic_wind else (0,)
 
     def slide(r, c, d_row, d_col):
         r1, c1 = r + d_row, c + d_col
@@ -510,35 +583,50 @@ def _dynamics(layout: GridLayout, step_reward, off_grid_reward, slip):
 
     # Slot k of every (s, a): next state, p and p * r, as (k, S, A) arrays.
     weights = [p for p in (1.0 - slip, slip / 2, slip / 2) if p != 0]
-    w = len(weights)
+    w = len(weights) * len(offsets)
     nxt = np.empty((w, S, A), dtype=np.int64)
     prob = np.zeros((w, S, A))
     paid = np.zeros((w, S, A))
-    R = np.zeros((S, A))
-    for a, action in enumerate(ACTIONS):
-        side = _PERPENDICULAR[action]
-        directions = [
-            d
-            for d, p in ((action, 1.0 - slip), (side[0], slip / 2), (side[1], slip / 2))
-            if p != 0
-        ]
-        for k, (direction, p) in enumerate(zip(directions, weights, strict=True)):
-            r1, c1, blocked = slide(rr, cc, *MOVES[direction])
-            for level in range(1, int(wind.max(initial=0)) + 1):
-                r2, c2, _ = slide(r1, c1, -1, 0)
-                gust = wind >= level
-                r1, c1 = np.where(gust, r2, r1), np.where(gust, c2, c1)
-            exit_r = exit_reward[r1, c1]
-            reward = np.where(
-                ~np.isnan(exit_r),
-                exit_r,
-                np.where(blocked, off_grid_reward, step_reward),
-            )
-            nxt[k, :, a] = index[r1, c1]
-            prob[k, :, a] = 0.0 + p
-            paid[k, :, a] = 0.0 + p * reward
-            R[:, a] += p * reward
     used = np.ones((w, S, A), dtype=bool)
+    R = np.zeros((S, A))
+    for a, action in enumerate(actions):
+        directions = [action]
+        if slip != 0:
+            side = _PERPENDICULAR[action]
+            directions = [
+                d
+                for d, p in (
+                    (action, 1.0 - slip),
+                    (side[0], slip / 2),
+                    (side[1], slip / 2),
+                )
+                if p != 0
+            ]
+        for i, (direction, p) in enumerate(zip(directions, weights, strict=True)):
+            moved_r, moved_c, blocked = slide(rr, cc, *MOVES[direction])
+            for j, offset in enumerate(offsets):
+                k = i * len(offsets) + j
+                if stochastic_wind:
+                    push = np.where(calm, 0, wind + offset)
+                    q = np.where(calm, 1.0 if offset == -1 else 0.0, 1.0 / 3.0)
+                    used[k, :, a] = ~calm | (offset == -1)
+                else:
+                    push, q = wind, 1.0
+                r1, c1 = moved_r, moved_c
+                for level in range(1, int(push.max(initial=0)) + 1):
+                    r2, c2, _ = slide(r1, c1, -1, 0)
+                    gust = push >= level
+                    r1, c1 = np.where(gust, r2, r1), np.where(gust, c2, c1)
+                exit_r = exit_reward[r1, c1]
+                reward = np.where(
+                    ~np.isnan(exit_r),
+                    exit_r,
+                    np.where(blocked, off_grid_reward, step_reward),
+                )
+                nxt[k, :, a] = index[r1, c1]
+                prob[k, :, a] = 0.0 + p * q
+                paid[k, :, a] = 0.0 + p * q * reward
+                R[:, a] += p * q * reward
     # Teleports send every action to the destination; terminals are absorbing.
     for (r, c), (destination, reward) in layout.teleports.items():
         s = index[r, c]
@@ -555,7 +643,7 @@ def _dynamics(layout: GridLayout, step_reward, off_grid_reward, slip):
     key = [np.where(u, t, S).ravel() for u, t in zip(used, nxt, strict=True)]
     prob = [x.ravel() for x in prob]
     paid = [x.ravel() for x in paid]
-    for i, j in {1: (), 2: ((0, 1),), 3: ((0, 1), (1, 2), (0, 1))}[w]:
+    for i, j in [(i, i + 1) for n in range(w - 1, 0, -1) for i in range(n)]:
         swap = key[i] > key[j]
         for x in (key, prob, paid):
             x[i], x[j] = np.where(swap, x[j], x[i]), np.where(swap, x[i], x[j])
