@@ -24,6 +24,7 @@ from rlnotes.grading import (
     mc_visits,
     mrp_values,
     nstep_sarsa,
+    windy_king,
 )
 from rlnotes.grading.sandbox import Limits
 
@@ -239,6 +240,60 @@ EXPECTED = {
         }),
         "hangs.py": (False, {
             "runs": "learn, predict, Q: no answer within 3 s",
+        }),
+    },
+    "windy-king": {
+        "loops.py": (True, {}),
+        "numpy_model.py": (True, {}),
+        "uses_package.py": (False, {
+            "own code": "the file uses rlnotes: this project asks for the "
+            "computation itself",
+        }),
+        "destination_wind.py": (False, {
+            "four moves": "windy_model(4, False): 43 of 280 (s, a) differ; state "
+            "(1, 2), action right: expected {(1, 3): 1}, got {(0, 3): 1}",
+            "king's moves": "the wind is that of the column the agent leaves, not "
+            "the one it enters",
+            "optimal length": "windy_model(4, False): the optimal episode length on "
+            "your model is 17.0000 steps, expected 15.0000",
+        }),
+        "wraps.py": (False, {
+            "four moves": "state (0, 3), action up: expected {(0, 3): 1}, got "
+            "{(6, 3): 1}",
+            "stay": "a move or a push off the grid wraps around",
+            "optimal length": "is 8.0000 steps, expected 15.0000",
+        }),
+        "per_axis.py": (False, {
+            "king's moves": "state (0, 0), action up-right: expected {(0, 0): 1}, "
+            "got {(0, 1): 1}",
+            "stochastic wind": "a diagonal move that would leave the grid is "
+            "blocked as a whole (the agent stays, then the wind blows), not clipped "
+            "per axis",
+        }),
+        "overwrites.py": (False, {
+            "probabilities": "windy_model(4, True): state (0, 3), action up: P sums "
+            "to 0.3333: where two pushes of the wind land on the same cell",
+            "stochastic wind": "expected {(0, 3): 1}, got {(0, 3): 0.333}",
+            "optimal length": "windy_model(4, True): not measured, P is not a "
+            "distribution",
+        }),
+        "calm_gusts.py": (False, {
+            "stochastic wind": "a calm column (wind 0) has no gusts",
+            "optimal length": "windy_model(4, True): the optimal episode length on "
+            "your model is 25.6661 steps, expected 20.6283",
+        }),
+        "no_stay.py": (False, {
+            "returns": "windy_model(9, False): P has shape (70, 8, 70), expected "
+            "(70, 9, 70): the ninth action is 'stay'",
+            "stay": "the ninth action is 'stay'",
+        }),
+        "goal_not_absorbing.py": (False, {
+            "probabilities": "state (3, 7), action up: P sums to 0: the goal is "
+            "absorbing, P[goal, a, goal] = 1",
+            "SARSA": "not measured: windy_model(8, False) is not a usable model",
+        }),
+        "hangs.py": (False, {
+            "runs": "windy_model(4, False): no answer within 3 s",
         }),
     },
 }  # fmt: skip
@@ -475,3 +530,17 @@ def test_the_nstep_grader_measures_locally_what_it_measures_in_the_sandbox():
     speed = nstep_sarsa.corridor_speed(functions.LocalObjects(module.NStepSarsa))
     assert f"took {speed:.1f} steps on average" in found["speed"]
     assert speed <= nstep_sarsa.SPEED
+
+
+def test_the_windy_grader_accepts_the_packages_model_and_its_dp_lengths():
+    # the exact criteria pass on the package's own arrays, and the DP lengths are
+    # the exercises' answers: 15 steps, 7 with king's moves (S&B), 7 with "stay"
+    for name, moves, stochastic in windy_king.CASES:
+        mdp = windy_king.expected(moves, stochastic)
+        assert windy_king.check_model(name, moves, stochastic, mdp.P, mdp.R) == ""
+    lengths = [windy_king.optimal_length(windy_king.expected(m, False))
+               for m in (4, 8, 9)]  # fmt: skip
+    assert lengths == [15.0, 7.0, 7.0]
+    # the grader's SARSA runs on the correct model, with their margin
+    runs = windy_king.sarsa_lengths(windy_king.expected(8, False))
+    assert max(runs) <= windy_king.MAX_LENGTH / 1.5, runs

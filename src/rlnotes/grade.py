@@ -21,6 +21,7 @@ from .grading.behaviour import SAFE_EDGE
 from .grading.report import Criterion, Report
 from .grading.rules import CASES, SETTINGS, TOLERANCE
 from .grading.sandbox import Limits
+from .grading.windy_king import PROJECT as WINDY_KING
 
 __all__ = ["PROJECTS", "Criterion", "Report", "grade", "main"]
 
@@ -31,6 +32,7 @@ PROJECTS = {
         mrp_values.PROJECT,
         gambler.PROJECT,
         mc_visits.PROJECT,
+        WINDY_KING,
         nstep_sarsa.PROJECT,
         bandit.PROJECT,
     ]

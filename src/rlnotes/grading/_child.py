@@ -79,7 +79,8 @@ def decode(value):
 
 
 def encode(value, depth: int = 0):
-    """A result as plain data: arrays ``{"array": list}``, numbers, lists of them."""
+    """A result as plain data: arrays ``{"array": list}``, numbers, lists of them
+    (nested up to 4 deep: a pair of 3-d tables)."""
     numpy = sys.modules.get("numpy")
     if numpy is not None and isinstance(value, numpy.ndarray):
         if value.dtype.kind not in "biuf":
@@ -91,7 +92,7 @@ def encode(value, depth: int = 0):
         return int(value)
     if isinstance(value, Real):
         return float(value)
-    if isinstance(value, list | tuple) and depth < 3:
+    if isinstance(value, list | tuple) and depth < 4:
         return [encode(v, depth + 1) for v in value]
     return {"bad": f"{type(value).__name__} {repr(value)[:60]}"}
 
