@@ -301,11 +301,12 @@ def criteria(f: Function) -> Iterator[Outcome]:
             continue
         want = optimal_length(expected(*k))
         try:
-            models[k] = as_mdp(*k, P, R)
-            length = optimal_length(models[k])
+            mdp = as_mdp(*k, P, R)
+            length = optimal_length(mdp)
         except (ValueError, np.linalg.LinAlgError) as err:
             failed.append(f"{_call(*k)}: no optimal policy: {err}")
             continue
+        models[k] = mdp  # SARSA runs only where DP found the goal reachable
         if not abs(length - want) <= TOLERANCE_LENGTH:
             failed.append(f"{_call(*k)}: the optimal episode length on your model "
                           f"is {length:.4f} steps, expected {want:.4f}")  # fmt: skip
@@ -323,7 +324,8 @@ def _sarsa(mdp) -> Outcome:
     name = "SARSA"
     if mdp is None:
         return Outcome(name, False, f"not measured: {_call(8, False)} is not a "
-                       "usable model")  # fmt: skip
+                       "usable model (see returns, probabilities and optimal "
+                       "length)")  # fmt: skip
     lengths = sarsa_lengths(mdp)
     shown = ", ".join(f"{x:.1f}" for x in lengths)
     return Outcome(
