@@ -1,18 +1,20 @@
 """What the graders' calibration scripts share (benchmarks/grade_bandit.py,
-benchmarks/grade_nstep.py): loading a test submission, and the normal
-approximation of the probability that one seed's value falls past a threshold."""
+benchmarks/grade_nstep.py, benchmarks/grade_windy.py): loading a test submission,
+the normal approximation of the probability that one seed's value falls past a
+threshold, and writing the report."""
 
 from __future__ import annotations
 
 import importlib.util
-from math import erfc, sqrt
+import time
+from math import erfc, log, sqrt
 from pathlib import Path
 
 import numpy as np
 
 
 def submitted_class(directory: Path, name: str, cls: str):
-    """The class ``cls`` of the submission ``directory / f"{name}.py"``."""
+    """The class (or function) ``cls`` of the file ``directory / f"{name}.py"``."""
     spec = importlib.util.spec_from_file_location(name, directory / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -33,3 +35,16 @@ def above(values, threshold) -> float:
     if s == 0:
         return float(m > threshold)
     return 0.5 * erfc((threshold - m) / (s * sqrt(2)))
+
+
+def above_log(values, threshold) -> float:
+    """:func:`above` for positive, skewed values: from the normal approximation of
+    their logarithms."""
+    return above(np.log(values), log(threshold))
+
+
+def write(out: Path, lines: list[str], start: float) -> None:
+    """Write the report ``lines`` to ``out``, with the run time since ``start``
+    (a ``time.perf_counter()``)."""
+    lines = [*lines, "", f"Run time: {time.perf_counter() - start:.0f} s.", ""]
+    out.write_text("\n".join(lines))
