@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from calibration import above, submitted_class
+from calibration import above, submitted_class, write
 
 from rlnotes.grading import weighted_is
 
@@ -87,11 +87,8 @@ def main() -> None:
         "seeds | P(wrong verdict) |",
         "|---|---|---|---|---|---|",
         *rows,
-        "",
-        f"Run time: {time.perf_counter() - start:.0f} s.",
-        "",
     ]
-    OUT.write_text("\n".join(lines))
+    write(OUT, lines, start)
 
 
 if __name__ == "__main__":
