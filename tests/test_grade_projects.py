@@ -24,6 +24,7 @@ from rlnotes.grading import (
     mc_visits,
     mrp_values,
     nstep_sarsa,
+    policy_values,
 )
 from rlnotes.grading.sandbox import Limits
 
@@ -78,6 +79,55 @@ EXPECTED = {
         "hangs.py": (False, {
             "runs": "student MRP, gamma=0.5: mrp_values(P, R, 0.5): no answer within "
             "3 s",
+        }),
+    },
+    "policy-values": {
+        "solve.py": (True, {}),
+        "iterate.py": (True, {}),
+        "pure_python.py": (True, {}),
+        "ignores_gamma.py": (False, {
+            "student MDP": "student MDP, uniform random policy, gamma=1: expected V "
+            "= [-1.3077, 2.6923, 7.3846, -2.3077, 0.0000], got [-1.4845",
+            "gamma < 1": "it matches gamma = 0.9: is gamma used?",
+            "gamma = 1": "it matches gamma = 0.9: is gamma used?",
+        }),
+        "most_likely_action.py": (False, {
+            "returns": "student MDP, uniform random policy, gamma=1: policy_values(P,"
+            " R, 1, pi): LinAlgError: Singular matrix",
+            "gamma < 1": "it is the value of pi's most likely action in each state",
+            "gamma = 1": "V_pi averages over pi's actions",
+            "advantage": "V must be the average of Q under pi",
+        }),
+        "transposed.py": (False, {
+            "student MDP": "got [-1.5000, -1.6750, 5.7881, -2.1364, -15.0750]",
+            "gamma < 1": "P is transposed",
+            "gamma = 1": "not checked, see returns",
+        }),
+        "max_of_q.py": (False, {
+            "student MDP": "got [6.0000, 8.0000, 10.0000, 6.0000, 0.0000] (off by "
+            "8.3 at state FB, tolerance 8e-06): it is V(s) = max_a Q(s, a)",
+            "gamma < 1": "that is an optimality equation",
+            "gamma = 1": "that is an optimality equation",
+            "advantage": "sum_a pi(a|s) (Q(s, a) - V(s)) = -4 at state C2",
+        }),
+        "next_state_reward.py": (False, {
+            "student MDP": "got [2.0000, 6.0000, 2.0000, 1.0000, 0.0000] (off by 5.4 "
+            "at state C3, tolerance 8e-06): it reads the reward of the next state",
+            "gamma < 1": "R[s, a] is the expected reward of taking a in s",
+            "gamma = 1": "it reads the reward of the next state, R[s', a]",
+        }),
+        "ten_sweeps.py": (False, {
+            "student MDP": "it equals V_10, 10 sweeps from V = 0: stopped too early",
+            "gamma < 1": "random case 1 (1 states, 2 actions, gamma=0.5): expected V "
+            "= [-1.6454], got [-1.6438]",
+            "gamma = 1": "it equals V_10",
+        }),
+        "uses_package.py": (False, {
+            "own code": "the file uses rlnotes",
+        }),
+        "hangs.py": (False, {
+            "runs": "student MDP, uniform random policy, gamma=1: policy_values(P, R,"
+            " 1, pi): no answer within 3 s",
         }),
     },
     "gambler": {
@@ -319,6 +369,50 @@ def test_the_hidden_cases_are_fixed_and_solvable():
             assert np.array_equal(P, P2) and np.array_equal(R, R2), name
             assert np.allclose(P.sum(axis=1), 1.0) and 0 <= gamma <= 1, name
     assert sum(map(len, first.values())) == 15
+
+
+def test_the_policy_values_cases_are_fixed_and_solvable():
+    """The hidden cases are the same on every call, each pi a policy of its MDP,
+    and with gamma = 1 every state reaches a terminal one (the package solves
+    them); the student MDP's first case is the chapter's printed V_pi."""
+    first, again = policy_values.cases(), policy_values.cases()
+    for group, rows in first.items():
+        for case, other in zip(rows, again[group], strict=True):
+            name, P, R, gamma, pi, allowed, _ = case
+            same = zip(case[1:6], other[1:6], strict=True)
+            assert all(np.array_equal(x, y) for x, y in same), name
+            assert np.allclose(P.sum(axis=2)[allowed], 1.0), name
+            assert np.allclose(pi.sum(axis=1), 1.0) and (pi[~allowed] == 0).all()
+            assert 0.5 <= gamma <= 1, name
+            V, Q = policy_values.expected(P, R, gamma, pi, allowed)
+            assert np.isfinite(V).all() and np.isfinite(Q[allowed]).all(), name
+    assert sum(map(len, first.values())) == 16
+    student = first["student MDP"][0]
+    V, _ = policy_values.expected(*student[1:6])
+    assert np.round(V, 1).tolist() == [-1.3, 2.7, 7.4, -2.3, 0.0]
+
+
+def test_the_policy_values_tolerance_separates_sweeps_from_solves():
+    """On every hidden case the exact answer passes with its advantage, and 10
+    sweeps from V = 0 and the answer of each known mistake fail unless they are
+    exact there (the diligent policy's episodes end within 3 steps); 10 sweeps
+    are recognised as such (benchmarks/grade_policy_values.py: other seeds)."""
+    for rows in policy_values.cases().values():
+        for case in rows:
+            V, Q = policy_values.expected(*case[1:6])
+            assert policy_values.check_case(case, V, Q) == ""
+            assert policy_values.advantage(case, V, Q) == ""
+            _, P, R, gamma, pi, _, _ = case
+            W = np.zeros_like(V)
+            for _ in range(10):
+                W = (pi * (R + gamma * P @ W)).sum(axis=1)
+            message = policy_values.check_case(case, W, R + gamma * P @ W)
+            exact = np.abs(W - V).max() < 1e-12  # episodes of at most 10 steps
+            assert exact or "stopped too early" in message, message
+            for _, wrong in policy_values.mistakes(gamma):
+                other = wrong(*case[1:6])
+                if other is not None and np.abs(other - V).max() > 1e-12:
+                    assert policy_values.check_case(case, other, Q, explain=False)
 
 
 def _greedy(p_h, goal, V, last):

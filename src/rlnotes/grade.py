@@ -15,7 +15,15 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .grading import bandit, functions, gambler, mc_visits, mrp_values, nstep_sarsa
+from .grading import (
+    bandit,
+    functions,
+    gambler,
+    mc_visits,
+    mrp_values,
+    nstep_sarsa,
+    policy_values,
+)
 from .grading.assignment import AGENTS, NEED, SEEDS, grade
 from .grading.behaviour import SAFE_EDGE
 from .grading.report import Criterion, Report
@@ -29,6 +37,7 @@ PROJECTS = {
     p.name: p
     for p in [
         mrp_values.PROJECT,
+        policy_values.PROJECT,
         gambler.PROJECT,
         mc_visits.PROJECT,
         nstep_sarsa.PROJECT,
