@@ -70,12 +70,28 @@ def action(value):
 
 
 def decode(value):
-    """An argument of ``call``: ``{"array": ...}`` becomes a float numpy array."""
+    """An argument of ``call``: ``{"array": ...}`` becomes a float numpy array,
+    ``{"dict": ...}`` a dict whose lists are tuples (``options={"start": (r, c)}``)."""
+    if isinstance(value, dict) and "dict" in value:
+        return {k: tuples(decode(v)) for k, v in value["dict"].items()}
     if isinstance(value, dict):
         import numpy as np
 
         return np.array(value["array"], dtype=float)
     return value
+
+
+def tuples(value):
+    return tuple(tuples(v) for v in value) if isinstance(value, list) else value
+
+
+def method_call(obj, name, args, keywords):
+    """``obj.name(*args, **keywords)``, or the attribute ``name`` if args is None."""
+    value = getattr(obj, name)
+    if args is None:
+        return value
+    kwargs = decode(keywords[0]) if keywords else {}
+    return value(*[decode(a) for a in args], **kwargs)
 
 
 def encode(value, depth: int = 0):
@@ -93,7 +109,32 @@ def encode(value, depth: int = 0):
         return float(value)
     if isinstance(value, list | tuple) and depth < 3:
         return [encode(v, depth + 1) for v in value]
+    if isinstance(value, dict) and depth < 3 and all(isinstance(k, str) for k in value):
+        return {"dict": {k: encode(v, depth + 1) for k, v in value.items()}}
     return {"bad": f"{type(value).__name__} {repr(value)[:60]}"}
+
+
+def kind(value, depth: int = 0) -> str:
+    """The type of a result, for the grader's API checks: ``tuple[int, int]``,
+    ``numpy.int64``, ``dict``; a gymnasium object (a space) as its repr."""
+    cls = type(value)
+    if isinstance(value, list | tuple) and depth < 2:
+        return f"{cls.__name__}[{', '.join(kind(v, depth + 1) for v in value)}]"
+    if cls.__module__.startswith("gymnasium"):
+        return repr(value)[:80]
+    return f"numpy.{cls.__name__}" if cls.__module__ == "numpy" else cls.__name__
+
+
+def plain(value):
+    """:func:`encode` with what is not plain data left out (None)."""
+    if isinstance(value, list):
+        return [plain(v) for v in value]
+    if isinstance(value, dict):
+        if "bad" in value:
+            return None
+        if "dict" in value:
+            return {"dict": {k: plain(v) for k, v in value["dict"].items()}}
+    return value
 
 
 def check_api(cls, injected=()) -> list:
@@ -232,15 +273,22 @@ class Server:
         return key
 
     def invoke(self, calls):
-        """``[key, method, args]`` in turn, ``args`` None: read the attribute; the
-        results as plain data."""
+        """``[key, method, args]`` (or ``[key, method, args, kwargs]``) in turn,
+        ``args`` None: read the attribute; the results as plain data."""
         out = []
-        for key, name, args in calls:
+        for key, name, args, *keywords in calls:
             self.context = ("invoke", (name, args), key)
-            value = getattr(self.agents[key], name)
-            if args is not None:
-                value = value(*[decode(a) for a in args])
+            value = method_call(self.agents[key], name, args, keywords)
             out.append(None if value is None else encode(value))
+        return out
+
+    def typed(self, calls):
+        """:meth:`invoke`, each result as ``[its kind, its plain data]``."""
+        out = []
+        for key, name, args, *keywords in calls:
+            self.context = ("invoke", (name, args), key)
+            value = method_call(self.agents[key], name, args, keywords)
+            out.append([kind(value), plain(encode(value))])
         return out
 
     def modules(self, names):

@@ -55,6 +55,8 @@ class Outcome:
 
 
 def _encode(value):
+    if isinstance(value, dict):
+        return {"dict": {k: _encode(v) for k, v in value.items()}}
     if isinstance(value, np.ndarray):
         return {"array": value.tolist()}
     if isinstance(value, np.generic):
@@ -63,9 +65,12 @@ def _encode(value):
 
 
 def _plain(value):
-    """``value`` as it would cross the pipe: copies, arrays as ``{"array": list}``."""
+    """``value`` as it would cross the pipe: copies, arrays as ``{"array": list}``,
+    dicts as ``{"dict": ...}``."""
     if isinstance(value, list | tuple):
         return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {"dict": {k: _plain(v) for k, v in value.items()}}
     return _encode(value)
 
 
@@ -73,6 +78,8 @@ def _decode(value, what: str):
     if isinstance(value, dict):
         if "array" in value:
             return np.array(value["array"])
+        if "dict" in value:
+            return {k: _decode(v, what) for k, v in value["dict"].items()}
         raise BadResult(f"{what} returned {value.get('bad')}, not numbers or arrays")
     if isinstance(value, list):
         return [_decode(v, what) for v in value]
@@ -100,7 +107,8 @@ class Objects:
 
     ``new(*args, what=..., **kwargs)`` makes one and returns its key;
     ``invoke([(key, method, args), ...], what=...)`` calls the methods in turn
-    (``args`` None reads the attribute ``method``) and returns their results.
+    (``args`` None reads the attribute ``method``; a fourth item, a dict, gives
+    keyword arguments) and returns their results.
     """
 
     def __init__(self, box: Sandbox, name: str):
@@ -112,11 +120,22 @@ class Objects:
         return self.box.call("make", self.name, args, kwargs, what=what)
 
     def invoke(self, calls, *, what: str) -> list:
-        calls = [
-            [key, method, None if args is None else [_encode(a) for a in args]]
-            for key, method, args in calls
-        ]
-        return _decode(self.box.call("invoke", calls, what=what), what)
+        return _decode(self.box.call("invoke", _calls(calls), what=what), what)
+
+    def typed(self, calls, *, what: str) -> list:
+        """:meth:`invoke`, each result as ``[kind, value]``: ``kind`` its type
+        (``"tuple[int, int]"``, ``"dict"``, a gymnasium space's repr), ``value``
+        its plain data (None where it is none)."""
+        return _decode(self.box.call("typed", _calls(calls), what=what), what)
+
+
+def _calls(calls) -> list:
+    """``(key, method, args)`` or ``(key, method, args, kwargs)`` as sent."""
+    return [
+        [key, method, None if args is None else [_encode(a) for a in args],
+         *(_encode(k) for k in kwargs)]
+        for key, method, args, *kwargs in calls
+    ]  # fmt: skip
 
 
 class LocalObjects:
@@ -145,10 +164,17 @@ class LocalObjects:
 
     def invoke(self, calls, *, what: str) -> list:
         out = []
-        for key, method, args in calls:
+        for key, method, args, *kwargs in calls:
             value = getattr(self.objects[key], method)
-            out.append(_plain(value if args is None else value(*args)))
+            if args is not None:
+                value = value(*args, **(kwargs[0] if kwargs else {}))
+            out.append(_plain(value))
         return _decode(out, what)
+
+    def typed(self, calls, *, what: str) -> list:
+        """:meth:`invoke` as ``[kind, value]`` pairs; the kind is not known here
+        (None)."""
+        return [[None, value] for value in self.invoke(calls, what=what)]
 
 
 @dataclass(frozen=True)
