@@ -8,6 +8,7 @@ of each criterion that must fail.
 from __future__ import annotations
 
 import importlib.util
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -21,6 +22,7 @@ from rlnotes.grading import (
     bandit,
     functions,
     gambler,
+    gridworld_env,
     mc_visits,
     mrp_values,
     nstep_sarsa,
@@ -128,6 +130,36 @@ EXPECTED = {
         "hangs.py": (False, {
             "runs": "student MDP, uniform random policy, gamma=1: policy_values(P, R,"
             " 1, pi): no answer within 3 s",
+        }),
+    },
+    "gridworld-env": {
+        "table.py": (True, {}),
+        "transition_table.py": (True, {}),
+        "off_by_one_walls.py": (False, {
+            "dynamics": "slip 0: step from (2, 0), down went to (3, 0) (outside the "
+            "grid); the model allows (2, 0)",
+        }),
+        "aimed_reward.py": (False, {
+            "slip": "step from (0, 2), right to (0, 2) paid 0.96, expected -0.04",
+        }),
+        "double_slip.py": (False, {
+            "slip": "from (2, 2), up: 60.8% of 2000 steps went to (1, 2), expected "
+            "80% (76.0% to 84.0%)",
+        }),
+        "terminated_at_limit.py": (False, {
+            "time limit": "5 x left: step 5 returned terminated=True, "
+            "truncated=False, expected terminated=False, truncated=True (a time "
+            "limit is no terminal state)",
+        }),
+        "ignores_seed.py": (False, {
+            "seeding": "reset(seed=11) on two instances: different episodes",
+        }),
+        "steps_after_end.py": (False, {
+            "after the end": "to the exit: step after the episode ended returned, "
+            "expected a RuntimeError",
+        }),
+        "hangs.py": (False, {
+            "runs": "spaces, reset(seed=0), step(0): no answer within 3 s",
         }),
     },
     "gambler": {
@@ -296,18 +328,45 @@ EXPECTED = {
 CASES = [(p, name) for p, files in EXPECTED.items() for name in sorted(files)]
 
 
+def _mistakes(project: str) -> dict:
+    """``mistakes.json`` of a project: wrong submissions as one mistake each in
+    a correct one (``base``), ``{name: {"doc": ..., "replace": [[old, new]]}}``."""
+    path = SUBMISSIONS / project / "mistakes.json"
+    return json.loads(path.read_text()) if path.exists() else {"mistakes": {}}
+
+
+def submission_file(project: str, name: str, folder: Path) -> Path:
+    """The file of a submission: in tests/submissions/<project>/, or written to
+    ``folder`` from its entry in ``mistakes.json``."""
+    path = SUBMISSIONS / project / name
+    if path.exists():
+        return path
+    spec = _mistakes(project)
+    text = (SUBMISSIONS / project / spec["base"]).read_text()
+    mistake = spec["mistakes"][name]
+    lines = text.splitlines(keepends=True)
+    text = "".join([f'"""{mistake["doc"]}"""\n', *lines[1:]])
+    for old, new in mistake["replace"]:
+        assert text.count(old) == 1, (name, old)
+        text = text.replace(old, new)
+    (folder / name).write_text(text)
+    return folder / name
+
+
 @pytest.mark.parametrize("project", sorted(EXPECTED))
 def test_every_submission_has_an_expectation(project):
-    files = sorted(p.name for p in (SUBMISSIONS / project).glob("*.py"))
-    assert sorted(EXPECTED[project]) == files
+    files = [p.name for p in (SUBMISSIONS / project).glob("*.py")]
+    assert sorted(EXPECTED[project]) == sorted(
+        files + list(_mistakes(project)["mistakes"])
+    )
 
 
 @pytest.mark.parametrize(("project", "name"), CASES)
-def test_submission_verdict_and_message(project, name):
+def test_submission_verdict_and_message(project, name, tmp_path):
     passes, messages = EXPECTED[project][name]
     limits = HANG_LIMITS if name.startswith("hangs") else None
     report = functions.grade(
-        grade.PROJECTS[project], SUBMISSIONS / project / name, limits=limits
+        grade.PROJECTS[project], submission_file(project, name, tmp_path), limits=limits
     )
     text = report.text()
     assert report.passed is passes, text
@@ -413,6 +472,56 @@ def test_the_policy_values_tolerance_separates_sweeps_from_solves():
                 other = wrong(*case[1:6])
                 if other is not None and np.abs(other - V).max() > 1e-12:
                     assert policy_values.check_case(case, other, Q, explain=False)
+
+
+def test_the_gridworld_grader_reads_types_spaces_and_keywords(tmp_path):
+    """Through the sandbox the grader sees what gymnasium's env checker looks at:
+    a list observation and an int flag fail *returns*, a Box space fails
+    *spaces*; what crosses the pipe is plain data, so the dynamics still pass."""
+    source = (SUBMISSIONS / "gridworld-env" / "table.py").read_text()
+    odd = source.replace("return self.cell, {}", "return list(self.cell), {}")
+    odd = odd.replace(
+        "return self.cell, reward, terminated, truncated, {}",
+        "return self.cell, reward, int(terminated), truncated, {}",
+    )
+    odd = odd.replace("self.action_space = spaces.Discrete(4)",
+                      "self.action_space = spaces.Box(0, 3, (1,))")  # fmt: skip
+    assert odd.count("list(self.cell)") == 1 and "Box" in odd and "int(term" in odd
+    path = tmp_path / "odd.py"
+    path.write_text(odd)
+    report = functions.grade(grade.PROJECTS["gridworld-env"], path)
+    found = {c.name: c for c in report.criteria}
+    assert (
+        "action_space is Box(0.0, 3.0, (1,), float32), expected Discrete(4)"
+        in (found["spaces"].notes[0])
+    )
+    notes = " ".join(found["returns"].notes)
+    assert "reset(seed=0) returned tuple[list[int, int], dict]" in notes
+    assert "step(0) returned tuple[tuple[int, int], float, int, bool, dict]" in notes
+    assert found["dynamics"].passed and found["seeding"].passed, report.text()
+
+
+def test_the_slip_bounds_fail_a_correct_environment_rarely():
+    """Each outcome's share is binomial: outside slip_bounds with probability
+    below 1e-5 per outcome (exact binomial tails), so a correct environment fails
+    *slip* (6 outcomes) with probability below 1e-4; a slip to each side of
+    0.2 (the double_slip submission) puts the intended share 22 sd away."""
+    from scipy.stats import binom
+
+    n, total = gridworld_env.SAMPLES, 0.0
+    for p in (0.8, 0.1, 0.1):
+        low, high = gridworld_env.slip_bounds(p)
+        tail = binom.cdf(np.ceil(low * n) - 1, n, p) + binom.sf(
+            np.floor(high * n), n, p
+        )
+        assert tail < 1e-5, (p, tail)
+        total += 2 * tail
+    assert total < 1e-4
+    low, high = gridworld_env.slip_bounds(0.8)
+    assert (
+        binom.cdf(np.floor(high * n), n, 0.6) - binom.cdf(np.ceil(low * n) - 1, n, 0.6)
+        < 1e-50
+    )
 
 
 def _greedy(p_h, goal, V, last):

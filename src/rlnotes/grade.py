@@ -19,6 +19,7 @@ from .grading import (
     bandit,
     functions,
     gambler,
+    gridworld_env,
     mc_visits,
     mrp_values,
     nstep_sarsa,
@@ -38,6 +39,7 @@ PROJECTS = {
     for p in [
         mrp_values.PROJECT,
         policy_values.PROJECT,
+        gridworld_env.PROJECT,
         gambler.PROJECT,
         mc_visits.PROJECT,
         nstep_sarsa.PROJECT,
