@@ -501,6 +501,25 @@ def test_the_gridworld_grader_reads_types_spaces_and_keywords(tmp_path):
     assert found["dynamics"].passed and found["seeding"].passed, report.text()
 
 
+def test_a_notebook_class_on_a_library_base_brings_its_own_cells(tmp_path):
+    """A class defined in a notebook (a module without a file) is graded from the
+    cells of its methods; a base from a library (gymnasium.Env) is not copied."""
+    import linecache
+    import types
+
+    from rlnotes.grading.source import source_file
+
+    code = (
+        "import gymnasium\n\n\nclass Env4(gymnasium.Env):\n"
+        "    def step(self, action):\n        return action\n"
+    )
+    cell = "<notebook cell 1>"
+    linecache.cache[cell] = (len(code), None, code.splitlines(True), cell)
+    module = types.ModuleType("notebook")
+    exec(compile(code, cell, "exec"), module.__dict__)  # noqa: S102 - a notebook cell
+    assert source_file(module, ["Env4"], tmp_path).read_text() == code + "\n"
+
+
 def test_the_slip_bounds_fail_a_correct_environment_rarely():
     """Each outcome's share is binomial: outside slip_bounds with probability
     below 1e-5 per outcome (exact binomial tails), so a correct environment fails

@@ -16,7 +16,8 @@ def source_file(module: types.ModuleType, names: Sequence[str], folder: Path) ->
 
     A module with a ``__file__`` is that file; otherwise (a notebook) the source of
     the cells that define the names, in order: the cells of a function's code, or
-    of the methods of a class and its bases.
+    of the methods of a class and of its bases defined there too (a base from a
+    library, gymnasium.Env, comes with the cell's import).
     """
     if getattr(module, "__file__", None) and Path(module.__file__).is_file():
         return Path(module.__file__)
@@ -27,6 +28,7 @@ def source_file(module: types.ModuleType, names: Sequence[str], folder: Path) ->
             codes = [
                 getattr(v, "__code__", None)
                 for klass in value.__mro__[:-1]
+                if klass.__module__ == module.__name__
                 for v in vars(klass).values()
             ]
         else:
