@@ -412,7 +412,7 @@ the contract (chapter 4, project gridworld-env: the 4x3 world as an environment)
     exits +1 at (0, 3) and -1 at (1, 3); start (2, 0).
   - action_space = Discrete(4): 0 up, 1 down, 2 right, 3 left;
     observation_space = Tuple((Discrete(3), Discrete(4))); an observation is
-    the tuple (row, col) of Python ints.
+    a tuple (row, col) of ints.
   - reset(seed=None, options=None) returns (obs, info), info a dict: the start
     (2, 0), or options["start"], a tuple (row, col) of a cell that is not an
     exit or the wall. reset(seed=k) seeds your generator
