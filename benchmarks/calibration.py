@@ -1,10 +1,12 @@
 """What the graders' calibration scripts share (benchmarks/grade_bandit.py,
-benchmarks/grade_nstep.py): loading a test submission, and the normal
-approximation of the probability that one seed's value falls past a threshold."""
+benchmarks/grade_nstep.py, grade_policy_values.py, grade_gridworld_env.py):
+loading a test submission, the normal approximation of the probability that one
+seed's value falls past a threshold, and writing the result."""
 
 from __future__ import annotations
 
 import importlib.util
+import time
 from math import erfc, sqrt
 from pathlib import Path
 
@@ -33,3 +35,18 @@ def above(values, threshold) -> float:
     if s == 0:
         return float(m > threshold)
     return 0.5 * erfc((threshold - m) / (s * sqrt(2)))
+
+
+def write(path: Path, title: str, blocks, start: float) -> None:
+    """A calibration's markdown: ``# title``, each block (a paragraph, or a table
+    as ``(header, rows)``), then the run time since ``start`` (perf_counter)."""
+    lines = [f"# {title}", ""]
+    for block in blocks:
+        if isinstance(block, str):
+            lines += [block, ""]
+        else:
+            header, rows = block
+            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            lines += [*rows, ""]
+    lines += [f"Run time: {time.perf_counter() - start:.0f} s.", ""]
+    path.write_text("\n".join(lines))

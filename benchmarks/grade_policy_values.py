@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from calibration import write
 
 from rlnotes.grading import policy_values as pv
 from rlnotes.grading.sandbox import SubmissionError
@@ -116,9 +117,7 @@ def main() -> None:
         kind = "correct" if correct else "wrong"
         rows.append(f"| {name} ({kind}) | {verdict} of {len(seeds)} | {margin} |")
         print(rows[-1], flush=True)
-    lines = [
-        "# The policy-values project: calibration of its tolerance",
-        "",
+    intro = (
         f"`python benchmarks/grade_policy_values.py --seeds {args.seeds}`: each "
         f"submission on the cases of {len(seeds)} seeds of `policy_values.cases` "
         f"(the grader's seed {pv.SEED} among them; each seed: the student MDP's 4 "
@@ -135,16 +134,11 @@ def main() -> None:
         "(gamma = 0.9 for a submission that always uses 0.9; 10 sweeps of a policy "
         "whose episodes end within 10 steps), the smallest error of a wrong answer "
         "(how close the mistake comes to the tolerance) and the smallest over seeds "
-        "of a seed's worst answer (what decides the verdict).",
-        "",
-        "| submission | seeds | margin |",
-        "|---|---|---|",
-        *rows,
-        "",
-        f"Run time: {time.perf_counter() - start:.0f} s.",
-        "",
-    ]
-    OUT.write_text("\n".join(lines))
+        "of a seed's worst answer (what decides the verdict)."
+    )
+    header = ("submission", "seeds", "margin")
+    title = "The policy-values project: calibration of its tolerance"
+    write(OUT, title, [intro, (header, rows)], start)
 
 
 if __name__ == "__main__":
