@@ -82,9 +82,10 @@ def main() -> None:
         f"| slip to each side with {ge.SLIP:g} (intended {1 - 2 * ge.SLIP:g}): its "
         f"intended share inside the bounds (a wrong one passes) | {double_pass:.1e} |",
     ]
-    rows, folder = [], Path(tempfile.mkdtemp(prefix="grade-gridworld-"))
+    rows = []
     for name, correct in SUBMITTED.items():
-        cls = submission(name, folder)
+        with tempfile.TemporaryDirectory(prefix="grade-gridworld-") as folder:
+            cls = submission(name, Path(folder))
         fails = sum(bool(ge.slip_check(LocalObjects(cls), seed)[0])
                     for seed in range(args.seeds))  # fmt: skip
         verdict = f"fails {fails}" if correct else f"passes {args.seeds - fails}"
