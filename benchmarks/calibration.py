@@ -1,7 +1,7 @@
 """What the graders' calibration scripts share (benchmarks/grade_bandit.py,
-benchmarks/grade_nstep.py, benchmarks/grade_windy.py): loading a test submission,
-the normal approximation of the probability that one seed's value falls past a
-threshold, and writing the report."""
+benchmarks/grade_nstep.py, grade_windy.py, grade_policy_values.py,
+grade_gridworld_env.py): loading a test submission, the normal approximation of the
+probability that one seed's value falls past a threshold, and writing the result."""
 
 from __future__ import annotations
 
@@ -43,8 +43,22 @@ def above_log(values, threshold) -> float:
     return above(np.log(values), log(threshold))
 
 
-def write(out: Path, lines: list[str], start: float) -> None:
+def write_lines(out: Path, lines: list[str], start: float) -> None:
     """Write the report ``lines`` to ``out``, with the run time since ``start``
     (a ``time.perf_counter()``)."""
     lines = [*lines, "", f"Run time: {time.perf_counter() - start:.0f} s.", ""]
     out.write_text("\n".join(lines))
+
+
+def write(path: Path, title: str, blocks, start: float) -> None:
+    """A calibration's markdown: ``# title``, each block (a paragraph, or a table
+    as ``(header, rows)``), then the run time since ``start`` (perf_counter)."""
+    lines = [f"# {title}", ""]
+    for block in blocks:
+        if isinstance(block, str):
+            lines += [block, ""]
+        else:
+            header, rows = block
+            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            lines += [*rows, ""]
+    write_lines(path, lines[:-1], start)

@@ -8,6 +8,7 @@ of each criterion that must fail.
 from __future__ import annotations
 
 import importlib.util
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -21,9 +22,11 @@ from rlnotes.grading import (
     bandit,
     functions,
     gambler,
+    gridworld_env,
     mc_visits,
     mrp_values,
     nstep_sarsa,
+    policy_values,
     windy_king,
 )
 from rlnotes.grading.sandbox import Limits
@@ -79,6 +82,85 @@ EXPECTED = {
         "hangs.py": (False, {
             "runs": "student MRP, gamma=0.5: mrp_values(P, R, 0.5): no answer within "
             "3 s",
+        }),
+    },
+    "policy-values": {
+        "solve.py": (True, {}),
+        "iterate.py": (True, {}),
+        "pure_python.py": (True, {}),
+        "ignores_gamma.py": (False, {
+            "student MDP": "student MDP, uniform random policy, gamma=1: expected V "
+            "= [-1.3077, 2.6923, 7.3846, -2.3077, 0.0000], got [-1.4845",
+            "gamma < 1": "it matches gamma = 0.9: is gamma used?",
+            "gamma = 1": "it matches gamma = 0.9: is gamma used?",
+        }),
+        "most_likely_action.py": (False, {
+            "returns": "student MDP, uniform random policy, gamma=1: policy_values(P,"
+            " R, 1, pi): LinAlgError: Singular matrix",
+            "gamma < 1": "it is the value of pi's most likely action in each state",
+            "gamma = 1": "V_pi averages over pi's actions",
+            "advantage": "V must be the average of Q under pi",
+        }),
+        "transposed.py": (False, {
+            "student MDP": "got [-1.5000, -1.6750, 5.7881, -2.1364, -15.0750]",
+            "gamma < 1": "P is transposed",
+            "gamma = 1": "not checked, see returns",
+        }),
+        "max_of_q.py": (False, {
+            "student MDP": "got [6.0000, 8.0000, 10.0000, 6.0000, 0.0000] (off by "
+            "8.3 at state FB, tolerance 8e-06): it is V(s) = max_a Q(s, a)",
+            "gamma < 1": "that is an optimality equation",
+            "gamma = 1": "that is an optimality equation",
+            "advantage": "sum_a pi(a|s) (Q(s, a) - V(s)) = -4 at state C2",
+        }),
+        "next_state_reward.py": (False, {
+            "student MDP": "got [2.0000, 6.0000, 2.0000, 1.0000, 0.0000] (off by 5.4 "
+            "at state C3, tolerance 8e-06): it reads the reward of the next state",
+            "gamma < 1": "R[s, a] is the expected reward of taking a in s",
+            "gamma = 1": "it reads the reward of the next state, R[s', a]",
+        }),
+        "ten_sweeps.py": (False, {
+            "student MDP": "it equals V_10, 10 sweeps from V = 0: stopped too early",
+            "gamma < 1": "random case 1 (1 states, 2 actions, gamma=0.5): expected V "
+            "= [-1.6454], got [-1.6438]",
+            "gamma = 1": "it equals V_10",
+        }),
+        "uses_package.py": (False, {
+            "own code": "the file uses rlnotes",
+        }),
+        "hangs.py": (False, {
+            "runs": "student MDP, uniform random policy, gamma=1: policy_values(P, R,"
+            " 1, pi): no answer within 3 s",
+        }),
+    },
+    "gridworld-env": {
+        "table.py": (True, {}),
+        "transition_table.py": (True, {}),
+        "off_by_one_walls.py": (False, {
+            "dynamics": "slip 0: step from (2, 0), down went to (3, 0) (outside the "
+            "grid); the model allows (2, 0)",
+        }),
+        "aimed_reward.py": (False, {
+            "slip": "step from (0, 2), right to (0, 2) paid 0.96, expected -0.04",
+        }),
+        "double_slip.py": (False, {
+            "slip": "from (2, 2), up: 60.8% of 2000 steps went to (1, 2), expected "
+            "80% (76.0% to 84.0%)",
+        }),
+        "terminated_at_limit.py": (False, {
+            "time limit": "5 x left: step 5 returned terminated=True, "
+            "truncated=False, expected terminated=False, truncated=True (a time "
+            "limit is no terminal state)",
+        }),
+        "ignores_seed.py": (False, {
+            "seeding": "reset(seed=11) on two instances: different episodes",
+        }),
+        "steps_after_end.py": (False, {
+            "after the end": "to the exit: step after the episode ended returned, "
+            "expected a RuntimeError",
+        }),
+        "hangs.py": (False, {
+            "runs": "spaces, reset(seed=0), step(0): no answer within 3 s",
         }),
     },
     "gambler": {
@@ -301,18 +383,45 @@ EXPECTED = {
 CASES = [(p, name) for p, files in EXPECTED.items() for name in sorted(files)]
 
 
+def _mistakes(project: str) -> dict:
+    """``mistakes.json`` of a project: wrong submissions as one mistake each in
+    a correct one (``base``), ``{name: {"doc": ..., "replace": [[old, new]]}}``."""
+    path = SUBMISSIONS / project / "mistakes.json"
+    return json.loads(path.read_text()) if path.exists() else {"mistakes": {}}
+
+
+def submission_file(project: str, name: str, folder: Path) -> Path:
+    """The file of a submission: in tests/submissions/<project>/, or written to
+    ``folder`` from its entry in ``mistakes.json``."""
+    path = SUBMISSIONS / project / name
+    if path.exists():
+        return path
+    spec = _mistakes(project)
+    text = (SUBMISSIONS / project / spec["base"]).read_text()
+    mistake = spec["mistakes"][name]
+    lines = text.splitlines(keepends=True)
+    text = "".join([f'"""{mistake["doc"]}"""\n', *lines[1:]])
+    for old, new in mistake["replace"]:
+        assert text.count(old) == 1, (name, old)
+        text = text.replace(old, new)
+    (folder / name).write_text(text)
+    return folder / name
+
+
 @pytest.mark.parametrize("project", sorted(EXPECTED))
 def test_every_submission_has_an_expectation(project):
-    files = sorted(p.name for p in (SUBMISSIONS / project).glob("*.py"))
-    assert sorted(EXPECTED[project]) == files
+    files = [p.name for p in (SUBMISSIONS / project).glob("*.py")]
+    assert sorted(EXPECTED[project]) == sorted(
+        files + list(_mistakes(project)["mistakes"])
+    )
 
 
 @pytest.mark.parametrize(("project", "name"), CASES)
-def test_submission_verdict_and_message(project, name):
+def test_submission_verdict_and_message(project, name, tmp_path):
     passes, messages = EXPECTED[project][name]
     limits = HANG_LIMITS if name.startswith("hangs") else None
     report = functions.grade(
-        grade.PROJECTS[project], SUBMISSIONS / project / name, limits=limits
+        grade.PROJECTS[project], submission_file(project, name, tmp_path), limits=limits
     )
     text = report.text()
     assert report.passed is passes, text
@@ -374,6 +483,119 @@ def test_the_hidden_cases_are_fixed_and_solvable():
             assert np.array_equal(P, P2) and np.array_equal(R, R2), name
             assert np.allclose(P.sum(axis=1), 1.0) and 0 <= gamma <= 1, name
     assert sum(map(len, first.values())) == 15
+
+
+def test_the_policy_values_cases_are_fixed_and_solvable():
+    """The hidden cases are the same on every call, each pi a policy of its MDP,
+    and with gamma = 1 every state reaches a terminal one (the package solves
+    them); the student MDP's first case is the chapter's printed V_pi."""
+    first, again = policy_values.cases(), policy_values.cases()
+    for group, rows in first.items():
+        for case, other in zip(rows, again[group], strict=True):
+            name, P, R, gamma, pi, allowed, _ = case
+            same = zip(case[1:6], other[1:6], strict=True)
+            assert all(np.array_equal(x, y) for x, y in same), name
+            assert np.allclose(P.sum(axis=2)[allowed], 1.0), name
+            assert np.allclose(pi.sum(axis=1), 1.0) and (pi[~allowed] == 0).all()
+            assert 0.5 <= gamma <= 1, name
+            V, Q = policy_values.expected(P, R, gamma, pi, allowed)
+            assert np.isfinite(V).all() and np.isfinite(Q[allowed]).all(), name
+    assert sum(map(len, first.values())) == 16
+    student = first["student MDP"][0]
+    V, _ = policy_values.expected(*student[1:6])
+    assert np.round(V, 1).tolist() == [-1.3, 2.7, 7.4, -2.3, 0.0]
+
+
+def test_the_policy_values_tolerance_separates_sweeps_from_solves():
+    """On every hidden case the exact answer passes with its advantage, and 10
+    sweeps from V = 0 and the answer of each known mistake fail unless they are
+    exact there (the diligent policy's episodes end within 3 steps); 10 sweeps
+    are recognised as such (benchmarks/grade_policy_values.py: other seeds)."""
+    for rows in policy_values.cases().values():
+        for case in rows:
+            V, Q = policy_values.expected(*case[1:6])
+            assert policy_values.check_case(case, V, Q) == ""
+            assert policy_values.advantage(case, V, Q) == ""
+            _, P, R, gamma, pi, _, _ = case
+            W = np.zeros_like(V)
+            for _ in range(10):
+                W = (pi * (R + gamma * P @ W)).sum(axis=1)
+            message = policy_values.check_case(case, W, R + gamma * P @ W)
+            exact = np.abs(W - V).max() < 1e-12  # episodes of at most 10 steps
+            assert exact or "stopped too early" in message, message
+            for _, wrong in policy_values.mistakes(gamma):
+                other = wrong(*case[1:6])
+                if other is not None and np.abs(other - V).max() > 1e-12:
+                    assert policy_values.check_case(case, other, Q, explain=False)
+
+
+def test_the_gridworld_grader_reads_types_spaces_and_keywords(tmp_path):
+    """Through the sandbox the grader sees what gymnasium's env checker looks at:
+    a list observation and an int flag fail *returns*, a Box space fails
+    *spaces*; what crosses the pipe is plain data, so the dynamics still pass."""
+    source = (SUBMISSIONS / "gridworld-env" / "table.py").read_text()
+    odd = source.replace("return self.cell, {}", "return list(self.cell), {}")
+    odd = odd.replace(
+        "return self.cell, reward, terminated, truncated, {}",
+        "return self.cell, reward, int(terminated), truncated, {}",
+    )
+    odd = odd.replace("self.action_space = spaces.Discrete(4)",
+                      "self.action_space = spaces.Box(0, 3, (1,))")  # fmt: skip
+    assert odd.count("list(self.cell)") == 1 and "Box" in odd and "int(term" in odd
+    path = tmp_path / "odd.py"
+    path.write_text(odd)
+    report = functions.grade(grade.PROJECTS["gridworld-env"], path)
+    found = {c.name: c for c in report.criteria}
+    assert (
+        "action_space is Box(0.0, 3.0, (1,), float32), expected Discrete(4)"
+        in (found["spaces"].notes[0])
+    )
+    notes = " ".join(found["returns"].notes)
+    assert "reset(seed=0) returned tuple[list[int, int], dict]" in notes
+    assert "step(0) returned tuple[tuple[int, int], float, int, bool, dict]" in notes
+    assert found["dynamics"].passed and found["seeding"].passed, report.text()
+
+
+def test_a_notebook_class_on_a_library_base_brings_its_own_cells(tmp_path):
+    """A class defined in a notebook (a module without a file) is graded from the
+    cells of its methods; a base from a library (gymnasium.Env) is not copied."""
+    import linecache
+    import types
+
+    from rlnotes.grading.source import source_file
+
+    code = (
+        "import gymnasium\n\n\nclass Env4(gymnasium.Env):\n"
+        "    def step(self, action):\n        return action\n"
+    )
+    cell = "<notebook cell 1>"
+    linecache.cache[cell] = (len(code), None, code.splitlines(True), cell)
+    module = types.ModuleType("notebook")
+    exec(compile(code, cell, "exec"), module.__dict__)  # noqa: S102 - a notebook cell
+    assert source_file(module, ["Env4"], tmp_path).read_text() == code + "\n"
+
+
+def test_the_slip_bounds_fail_a_correct_environment_rarely():
+    """Each outcome's share is binomial: outside slip_bounds with probability
+    below 1e-5 per outcome (exact binomial tails), so a correct environment fails
+    *slip* (6 outcomes) with probability below 1e-4; a slip to each side of
+    0.2 (the double_slip submission) puts the intended share 22 sd away."""
+    from scipy.stats import binom
+
+    n, total = gridworld_env.SAMPLES, 0.0
+    for p in (0.8, 0.1, 0.1):
+        low, high = gridworld_env.slip_bounds(p)
+        tail = binom.cdf(np.ceil(low * n) - 1, n, p) + binom.sf(
+            np.floor(high * n), n, p
+        )
+        assert tail < 1e-5, (p, tail)
+        total += 2 * tail
+    assert total < 1e-4
+    low, high = gridworld_env.slip_bounds(0.8)
+    assert (
+        binom.cdf(np.floor(high * n), n, 0.6) - binom.cdf(np.ceil(low * n) - 1, n, 0.6)
+        < 1e-50
+    )
 
 
 def _greedy(p_h, goal, V, last):
