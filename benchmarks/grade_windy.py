@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from calibration import above_log, submitted_class, write
+from calibration import above_log, submitted_class, write_lines
 
 from rlnotes.grading import windy_king as W
 
@@ -100,7 +100,7 @@ def main() -> None:
         "|---|---|---|---|---|",
         *rows,
     ]
-    write(OUT, lines, start)
+    write_lines(OUT, lines, start)
 
 
 if __name__ == "__main__":

@@ -20,9 +20,11 @@ from .grading import (
     dyna_q_plus,
     functions,
     gambler,
+    gridworld_env,
     mc_visits,
     mrp_values,
     nstep_sarsa,
+    policy_values,
     weighted_is,
 )
 from .grading.assignment import AGENTS, NEED, SEEDS, grade
@@ -39,6 +41,8 @@ PROJECTS = {
     p.name: p
     for p in [
         mrp_values.PROJECT,
+        policy_values.PROJECT,
+        gridworld_env.PROJECT,
         gambler.PROJECT,
         mc_visits.PROJECT,
         WINDY_KING,
