@@ -22,6 +22,7 @@ from rlnotes.grading import (
     functions,
     gambler,
     mc_visits,
+    mountain_car,
     mrp_values,
     nstep_sarsa,
 )
@@ -239,6 +240,48 @@ EXPECTED = {
         }),
         "hangs.py": (False, {
             "runs": "learn, predict, Q: no answer within 3 s",
+        }),
+    },
+    "mountain-car": {
+        "pure_python.py": (True, {}),
+        "numpy_agent.py": (True, {}),
+        "uses_package.py": (False, {
+            "own code": "the file uses rlnotes",
+        }),
+        "all_features.py": (False, {
+            "terminal rule": "q(s, 0) = -0.6400 as expected, but 96 weights are off "
+            "(15 of 15 steps are wrong): it matches a step on every weight of action a",
+            "SARSA target": "the gradient of q(s, a) is 1 on the active tiles of s",
+            "goal": "the first episode at the goal was 0, 0, 0, 0",
+        }),
+        "not_divided.py": (False, {
+            "terminal rule": "expected q(s, 0) = -0.6400, got -2.5600 (15 of 15 steps "
+            "are wrong): it matches a step of alpha on each active weight",
+            "SARSA target": "divide alpha by the number of tilings",
+            "goal": "not measured",
+        }),
+        "bootstrap_terminal.py": (False, {
+            "terminal rule": "expected q(s, 2) = -0.4000, got -0.4804: it matches a "
+            "bootstrap from q(s1, .) on a terminal step",
+            "episodes": "after t=True the target is r alone",
+        }),
+        "draw_twice.py": (False, {
+            "SARSA target": "predict(s1) returned 2: expected q(s, 2) = -0.4950, got "
+            "-0.6272 (17 of 30 steps are wrong): it matches a bootstrap from another "
+            "action than the one predict(s1) returned: draw A' once, and take it",
+            "episodes": "draw A' once",
+        }),
+        "q_learning.py": (False, {
+            "SARSA target": "it matches Q-learning's target r + discount max_b "
+            "q(s1, b)",
+            "episodes": "SARSA bootstraps from q(s1, a1)",
+        }),
+        "no_offsets.py": (False, {
+            "tiles": ".tiles([0.0772]): expected [0, 6, 13], got [0, 6, 12]: every "
+            "tiling gives the same tile: are the offsets applied?",
+        }),
+        "hangs.py": (False, {
+            "runs": "learn, predict, w: no answer within 3 s",
         }),
     },
 }  # fmt: skip
@@ -475,3 +518,55 @@ def test_the_nstep_grader_measures_locally_what_it_measures_in_the_sandbox():
     speed = nstep_sarsa.corridor_speed(functions.LocalObjects(module.NStepSarsa))
     assert f"took {speed:.1f} steps on average" in found["speed"]
     assert speed <= nstep_sarsa.SPEED
+
+
+def test_the_mountain_car_graders_step_is_the_packages_linear_sarsa():
+    """The grader's one step of semi-gradient SARSA (its rule checks' expected w)
+    is rlnotes.fa.LinearSarsaAgent's update with lr = alpha / tilings, on
+    episodes of 7 steps at epsilon 0.5; the steps of two of its mistakes differ."""
+    box = ([-1.0, 0.0], [1.0, 10.0])
+    coder = rl.fa.TileCoder(*box, tiles=4, tilings=4)
+    agent = rl.fa.LinearSarsaAgent(coder, 3, 0.5 / 4, 0.9, epsilon=0.5, seed=3)
+    rng = np.random.default_rng(0)
+    s = rng.uniform(*box)
+    a = agent.predict(s)
+    for k in range(42):
+        w = agent.w.copy()
+        s1, r, t = rng.uniform(*box), float(rng.normal()), k % 7 == 6
+        agent.learn(s, a, r, s1, t)
+        a1 = None if t else agent.predict(s1)
+        args = (w, coder(s), coder(s1), a, r, t, a1, 0.5, 0.9)
+        np.testing.assert_allclose(agent.w, mountain_car.step(*args), atol=1e-12)
+        for mistake in ("not divided", "all features"):
+            assert np.abs(mountain_car.step(*args, mistake) - agent.w).max() > 1e-6
+        s, a = (rng.uniform(*box), None) if t else (s1, a1)
+        a = agent.predict(s) if a is None else a
+
+
+def benchmark_calibration():
+    """benchmarks/calibration.py, the loader the calibration scripts share."""
+    path = Path(__file__).parents[1] / "benchmarks" / "calibration.py"
+    spec = importlib.util.spec_from_file_location("calibration", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_package_built_mountain_car_agent_fails_only_own_code():
+    path = SUBMISSIONS / "mountain-car" / "uses_package.py"
+    report = functions.grade(grade.PROJECTS["mountain-car"], path)
+    assert [c.name for c in report.criteria if not c.passed] == ["own code"]
+
+
+def test_the_mountain_car_grader_measures_locally_what_it_measures_in_the_sandbox():
+    """benchmarks/grade_mountain_car.py checks its replica with LocalObjects: the
+    same agents, seeded alike, give the episodes the sandboxed grader reports."""
+    path = SUBMISSIONS / "mountain-car" / "numpy_agent.py"
+    report = functions.grade(grade.PROJECTS["mountain-car"], path)
+    found = {c.name: c.detail for c in report.criteria}
+    cls = benchmark_calibration().submitted_class(path.parent, path.stem, "TileSarsa")
+    runs = mountain_car.mountain_car(functions.LocalObjects(cls))
+    first = ", ".join(map(str, runs.first_goal))
+    assert f"the first episode at the goal was {first} (" in found["goal"]
+    assert f"took {runs.mean_steps():.0f} steps on average" in found["steps"]
+    assert runs.mean_steps() <= mountain_car.STEPS

@@ -15,7 +15,15 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .grading import bandit, functions, gambler, mc_visits, mrp_values, nstep_sarsa
+from .grading import (
+    bandit,
+    functions,
+    gambler,
+    mc_visits,
+    mountain_car,
+    mrp_values,
+    nstep_sarsa,
+)
 from .grading.assignment import AGENTS, NEED, SEEDS, grade
 from .grading.behaviour import SAFE_EDGE
 from .grading.report import Criterion, Report
@@ -33,6 +41,7 @@ PROJECTS = {
         mc_visits.PROJECT,
         nstep_sarsa.PROJECT,
         bandit.PROJECT,
+        mountain_car.PROJECT,
     ]
 }
 
