@@ -644,9 +644,10 @@ mistake it matches):
                  (after a time limit learn gets t=False, then predict(s1) as
                  always, then the next episode starts with predict(s0))
   own code       the file does not use rlnotes
-  Chosen so that a correct agent fails goal or steps with probability < 0.1 %
-  and the wrong agents that learn Mountain Car badly pass with < 0.1 %
-  (benchmarks/grade_mountain_car.md).
+  Chosen so that a correct agent fails goal or steps with probability at most
+  0.1 % (a 95 % bound: no correct run of the calibration missed the goal) and
+  the agents that do not learn (alpha not divided by the tilings, the step on
+  all features) pass with < 0.1 % (benchmarks/grade_mountain_car.md).
 """
 
 PROJECT = Project(
