@@ -21,16 +21,17 @@ from .grading import (
     gambler,
     gridworld_env,
     mc_visits,
+    mountain_car,
     mrp_values,
     nstep_sarsa,
     policy_values,
+    windy_king,
 )
 from .grading.assignment import AGENTS, NEED, SEEDS, grade
 from .grading.behaviour import SAFE_EDGE
 from .grading.report import Criterion, Report
 from .grading.rules import CASES, SETTINGS, TOLERANCE
 from .grading.sandbox import Limits
-from .grading.windy_king import PROJECT as WINDY_KING
 
 __all__ = ["PROJECTS", "Criterion", "Report", "grade", "main"]
 
@@ -43,9 +44,10 @@ PROJECTS = {
         gridworld_env.PROJECT,
         gambler.PROJECT,
         mc_visits.PROJECT,
-        WINDY_KING,
+        windy_king.PROJECT,
         nstep_sarsa.PROJECT,
         bandit.PROJECT,
+        mountain_car.PROJECT,
     ]
 }
 
