@@ -426,6 +426,15 @@ EXPECTED = {
 CASES = [(p, name) for p, files in EXPECTED.items() for name in sorted(files)]
 
 
+def load(path: Path):
+    """The module in the file ``path``, imported in this process (the calibration
+    scripts' way, beside the sandboxed grader)."""
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def _mistakes(project: str) -> dict:
     """``mistakes.json`` of a project: wrong submissions as one mistake each in
     a correct one (``base``), ``{name: {"doc": ..., "replace": [[old, new]]}}``."""
@@ -709,9 +718,7 @@ def test_the_bandit_grader_measures_locally_what_it_measures_in_the_sandbox():
     path = SUBMISSIONS / "bandit" / "pure_python.py"
     report = functions.grade(grade.PROJECTS["bandit"], path)
     found = {c.name: c.detail for c in report.criteria}
-    spec = importlib.util.spec_from_file_location("pure_python", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = load(path)
     share = bandit.track(functions.LocalObjects(module.EpsilonGreedy))
     assert f"in {share['constant']:.1%} of the last" in found["tracking"]
     assert f"sample averages in {share['sample']:.1%}" in found["tracking"]
@@ -789,9 +796,7 @@ def test_the_nstep_grader_measures_locally_what_it_measures_in_the_sandbox():
     path = SUBMISSIONS / "nstep-sarsa" / "pure_python.py"
     report = functions.grade(grade.PROJECTS["nstep-sarsa"], path)
     found = {c.name: c.detail for c in report.criteria}
-    spec = importlib.util.spec_from_file_location("pure_python", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = load(path)
     speed = nstep_sarsa.corridor_speed(functions.LocalObjects(module.NStepSarsa))
     assert f"took {speed:.1f} steps on average" in found["speed"]
     assert speed <= nstep_sarsa.SPEED
@@ -836,11 +841,7 @@ def test_the_mountain_car_graders_step_is_the_packages_linear_sarsa():
 
 def benchmark_calibration():
     """benchmarks/calibration.py, the loader the calibration scripts share."""
-    path = Path(__file__).parents[1] / "benchmarks" / "calibration.py"
-    spec = importlib.util.spec_from_file_location("calibration", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load(Path(__file__).parents[1] / "benchmarks" / "calibration.py")
 
 
 def test_the_package_built_mountain_car_agent_fails_only_own_code():
