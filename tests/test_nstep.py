@@ -9,6 +9,7 @@ import pytest
 
 import rlnotes as rl
 from rlnotes import examples, td
+from rlnotes.learn._episodes import concatenate_episodes
 
 
 @pytest.fixture(scope="module")
@@ -311,3 +312,111 @@ def test_n1_and_lambda0_are_td0_seeded_on_the_first_episode_only(method):
     mdp = gym.make("rlnotes/GridWorld4x3-v0").unwrapped.mdp
     assert np.all(H0[-1, ~mdp.terminal] != 0)  # every other state learnt something
     np.testing.assert_allclose(H, H0, rtol=0, atol=1e-12)
+
+
+# -- one TD core: the book's algorithm, many settings at once, chunks -----------------
+
+
+def n_step_by_the_book(episodes, n, alpha, gamma, V):
+    """S&B's n-step TD (section 7.1) written out: at time t the update of
+    tau = t - n + 1; after a truncation at T the returns that reach it bootstrap from
+    V(S_T) as it was when the episode ended; a terminal state's value is 0."""
+    V = V.copy()
+    for states, rewards, terminated in episodes:  # states S_0 .. S_T
+        T, end_value = len(rewards), None
+        for tau in range(T):
+            t = tau + n - 1  # when the update is due
+            if terminated and t >= T - 1 and end_value is None:
+                V[states[T]] = end_value = 0.0  # entered at time T - 1
+            if t >= T and end_value is None:
+                end_value = V[states[T]]  # V_{T-1}(S_T), before the late updates
+            m = min(n, T - tau)
+            G = sum(gamma**j * rewards[tau + j] for j in range(m))
+            if tau + n < T:
+                G += gamma**n * V[states[tau + n]]
+            elif not terminated:
+                G += gamma**m * (V[states[T]] if end_value is None else end_value)
+            V[states[tau]] += alpha * (G - V[states[tau]])
+    return V
+
+
+def recorded_episodes(env, pi, episodes, seed, max_steps):
+    """The episodes one run of ``env`` makes (the TD functions' own source)."""
+    from rlnotes.learn.mc import prediction_run
+
+    run = prediction_run(env, pi, episodes, 0.1, 1.0, seed, 0.0, max_steps, None)
+    out = []
+    for i in range(episodes):
+        S, R, S1, _, terminated = run.source.transitions(i == 0)
+        out.append(
+            ([*S[:, 0].tolist(), int(S1[-1, 0])], R[:, 0].tolist(), terminated[0])
+        )
+    return out
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 5, 12])
+def test_n_step_td_is_the_books_algorithm(n):
+    # swapping between two states (every episode truncated, the state at the cut
+    # revisited within the last n steps) and a walk cut at 6 steps (some terminate)
+    P = np.array([[[0.0, 1.0]], [[1.0, 0.0]]])
+    swap = rl.envs.MDPEnv(rl.MDP(P, np.array([[1.0], [0.3]]), 0.5), start=0)
+    walk = gym.make("rlnotes/RandomWalk-v0")
+    rng = np.random.default_rng(n)
+    for env, pi, limit in ((swap, np.ones((2, 1)), 7), (walk, np.full((7, 2), 0.5), 6)):
+        V0 = rng.normal(size=env.observation_space.n)
+        kw = dict(n=n, alpha=0.4, gamma=0.8, seed=2, V0=V0, max_steps=limit)
+        V = td.n_step_td_prediction(env, pi, 9, **kw)
+        episodes = recorded_episodes(env, pi, 9, 2, limit)
+        expected = n_step_by_the_book(episodes, n, 0.4, 0.8, V0)
+        np.testing.assert_allclose(V, expected, rtol=0, atol=1e-12)
+
+
+def random_episodes(runs, episodes, S, seed):
+    """Episodes of random states, rewards and lengths, some truncated."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(episodes):
+        length = rng.integers(1, 9, size=runs)
+        L = int(length.max())
+        S_, S1 = rng.integers(S, size=(L, runs)), rng.integers(S, size=(L, runs))
+        out.append((S_, rng.normal(size=(L, runs)), S1, length, rng.random(runs) < 0.6))
+    return concatenate_episodes(out, S)
+
+
+def test_many_settings_at_once_are_the_one_setting_runs_float_for_float():
+    data = random_episodes(runs=3, episodes=5, S=4, seed=0)
+    V0 = np.random.default_rng(1).normal(size=(3, 6))
+    V0[:, 4:] = 0.0  # the padding's 0 and the spare column
+    settings = [(1, 0.3), (3, 0.5), (3, 0.2), (8, 0.4)]
+    for core, params in (
+        (lambda *a: td.n_step_updates(*a[:2], np.array(a[2]), *a[3:]), None),
+        (lambda d, p, al, g, V, H: td.trace_updates(d, p, al, g, True, V, H), 1),
+        (lambda d, p, al, g, V, H: td.trace_updates(d, p, al, g, False, V, H), 1),
+    ):
+        par = np.array([p for p, _ in settings], dtype=float if params else int)
+        if params:
+            par = par / 8  # lambdas
+        alpha = np.array([a for _, a in settings])
+        V = np.tile(V0, (4, 1, 1))
+        H = np.zeros((4, 3, 5, 6))
+        core(data, par, alpha, 0.9, V, H)
+        for g in range(4):
+            V1, H1 = V0[None].copy(), np.zeros((1, 3, 5, 6))
+            core(data, par[g : g + 1], alpha[g : g + 1], 0.9, V1, H1)
+            np.testing.assert_array_equal(V[g], V1[0])
+            np.testing.assert_array_equal(H[g], H1[0])
+
+
+@pytest.mark.parametrize("name", ["td0", "n3", "lam"])
+def test_chunks_of_episodes_change_nothing(name, walk5, monkeypatch):
+    pi = np.full((7, 2), 0.5)
+    kw = dict(alpha=0.2, gamma=0.9, seed=4, V0=0.5, history=True, max_steps=5)
+    call = {
+        "td0": lambda **k: td.td0_prediction(walk5, pi, 20, **kw, **k),
+        "n3": lambda **k: td.n_step_td_prediction(walk5, pi, 20, n=3, **kw, **k),
+        "lam": lambda **k: td.td_lambda_prediction(walk5, pi, 20, lam=0.6, **kw, **k),
+    }[name]
+    whole = [call(), call(runs=4)]
+    monkeypatch.setattr(td, "_CHUNK", 5)  # a few episodes at a time
+    for one, again in zip(whole, [call(), call(runs=4)], strict=True):
+        np.testing.assert_array_equal(one, again)

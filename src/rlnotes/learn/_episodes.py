@@ -12,18 +12,17 @@ each update written once for both sources:
 - :class:`ModelRuns` samples ``runs`` independent runs from the env's model with
   numpy, many episodes side by side, then hands them out one episode at a time.
 
-The learner's ``V`` is (runs, S). ``episode()`` yields, for each time step, flat
-indices into ``V.ravel()``: ``(s, r, s1, ended)`` with ``ended`` the entries of the
-states entered at termination (``None`` if none), scalars for one run and arrays
-over the runs still in their episode (a prefix of the runs, shrinking as they end).
-``arrays()`` gives the whole episode of every run as (T, runs) arrays, for Monte
-Carlo; ``OneRun.steps()`` the transitions themselves. ``cut`` counts the episodes
-truncated at ``max_steps`` (for :func:`rlnotes.learn.loop.warn_truncated`).
+``transitions()`` gives one episode of every run as (T, runs) arrays with the
+episodes' lengths and how they ended, for TD, which lays the episodes of a run end to
+end (:func:`concatenate_episodes`, a :class:`Concatenated`); ``arrays()`` the same
+for Monte Carlo; ``OneRun.steps()`` the transitions themselves. ``cut`` counts the
+episodes truncated at ``max_steps`` (for :func:`rlnotes.learn.loop.warn_truncated`).
 """
 
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import dataclass
 
 import gymnasium
 import numpy as np
@@ -66,20 +65,20 @@ class OneRun:
                 self.cut += 1
             yield step
 
-    def episode(self, first: bool):
-        """Yield ``(s, r, s1, ended)`` for each step (indices into ``V.ravel()``)."""
-        for s, _, r, s1, terminated, _ in self.steps(first):
-            s1 = int(s1)
-            yield int(s), r, s1, s1 if terminated else None
+    def transitions(self, first: bool):
+        """``S``, ``R``, ``S1`` (T, 1): the episode's states, rewards and successors;
+        ``length`` (1,) and ``terminated`` (1,): did it end in a terminal state."""
+        steps = list(self.steps(first))
+        S = np.array([[int(x.s)] for x in steps])
+        R = np.array([[float(x.r)] for x in steps])
+        S1 = np.array([[int(x.s1)] for x in steps])
+        return S, R, S1, np.array([len(steps)]), np.array([bool(steps[-1].terminated)])
 
     def arrays(self, first: bool):
         """``states``, ``rewards`` (T, 1), ``ok`` (T, 1): the steps with a return
         (all, if the episode terminated), ``last`` (1,): the state it ended in."""
-        steps = list(self.steps(first))
-        states = np.array([[int(x.s)] for x in steps])
-        rewards = np.array([[x.r] for x in steps])
-        ok = np.full(states.shape, steps[-1].terminated)
-        return states, rewards, ok, np.array([int(steps[-1].s1)])
+        S, R, S1, _, terminated = self.transitions(first)
+        return S, R, np.full(S.shape, terminated[0]), S1[-1]
 
 
 class ModelRuns:
@@ -205,17 +204,68 @@ class ModelRuns:
         last = S1[length - 1, np.arange(self.runs)]
         return S, R, alive & terminated, last
 
-    def episode(self, first: bool):
-        """Yield ``(s, r, s1, ended)`` for each step, arrays over the live runs."""
-        S, R, S1, length, terminated = self._next()
-        order = np.argsort(-length, kind="stable")  # the live runs are a prefix
-        offset = order * self.n_states
-        S, R, S1 = S[:, order] + offset, R[:, order], S1[:, order] + offset
-        length, terminated = length[order], terminated[order]
-        count = (length[None, :] > np.arange(len(S) + 1)[:, None]).sum(axis=1)
-        for t in range(len(S)):
-            c, c1 = count[t], count[t + 1]
-            ended = None
-            if c1 < c and terminated[c1:c].any():
-                ended = S1[t, c1:c][terminated[c1:c]]
-            yield S[t, :c], R[t, :c], S1[t, :c], ended
+    def transitions(self, first: bool):
+        """``S``, ``R``, ``S1`` (T, runs), ``length``, ``terminated`` (runs,), as
+        :meth:`OneRun.transitions`; 0 after a run's episode has ended."""
+        return self._next()
+
+
+@dataclass(frozen=True)
+class Concatenated:
+    """The transitions of each run's episodes, one after the other.
+
+    ``s``, ``s1``, ``r`` are (runs, K) arrays, K the longest run's total number of
+    steps; ``episode`` the episode each step belongs to and ``t`` its time in that
+    episode, ``T`` (runs, episodes) the episode lengths and ``terminated`` whether
+    each ended in a terminal state (``None``: all did). Steps after a run's last
+    episode are padding: ``s = s1 = pad`` (a state index past the states) and
+    ``r = 0``, so an update there changes nothing that is read.
+    """
+
+    s: np.ndarray
+    s1: np.ndarray
+    r: np.ndarray
+    episode: np.ndarray
+    t: np.ndarray
+    T: np.ndarray
+    pad: int
+    terminated: np.ndarray | None = None
+
+    @property
+    def last(self) -> np.ndarray:
+        """True at the last step of each episode (where a snapshot is taken)."""
+        nxt = np.concatenate([self.episode[:, 1:], np.full((len(self.s), 1), -1)], 1)
+        return (self.episode != nxt) & (self.episode >= 0)
+
+
+def concatenate_episodes(episodes, pad: int) -> Concatenated:
+    """Lay the episodes of each run end to end.
+
+    ``episodes[i]`` is episode ``i`` of every run, ``(S, R, S1, length,
+    terminated)`` as :meth:`OneRun.transitions`; ``pad`` a state index past the
+    states, for the padding.
+
+    >>> S, S1 = np.array([[1, 2], [2, 0]]), np.array([[2, 3], [3, 0]])
+    >>> one = (S, S1 * 0.0, S1, np.array([2, 1]), [True, True])  # an episode per run
+    >>> data = concatenate_episodes([one, one], pad=4)
+    >>> data.s.tolist(), data.T.tolist()
+    ([[1, 2, 1, 2], [2, 2, 4, 4]], [[2, 2], [1, 1]])
+    """
+    runs = len(episodes[0][3])
+    T = np.stack([np.asarray(e[3]) for e in episodes], axis=1)  # (runs, episodes)
+    start = np.cumsum(T, axis=1) - T
+    K = int(T.sum(axis=1).max())
+    s, s1 = np.full((runs, K), pad), np.full((runs, K), pad)
+    r, t = np.zeros((runs, K)), np.zeros((runs, K), dtype=int)
+    episode = np.full((runs, K), -1)
+    for i, (S, R, S1, length, _) in enumerate(episodes):
+        step, run = np.nonzero(np.arange(len(S))[:, None] < length)
+        col = start[run, i] + step
+        s[run, col], s1[run, col], r[run, col] = (
+            S[step, run],
+            S1[step, run],
+            R[step, run],
+        )
+        episode[run, col], t[run, col] = i, step
+    terminated = np.stack([np.asarray(e[4], dtype=bool) for e in episodes], axis=1)
+    return Concatenated(s, s1, r, episode, t, T, pad, terminated)

@@ -2,14 +2,13 @@
 
 Sutton & Barto's Figures 7.2, 12.3 and 12.6 average the RMS error of the first ten
 episodes over 100 runs, for a grid of step sizes and of ``n`` or ``lambda``
-(:mod:`rlnotes.experiments.traces` draws them). The scalar functions of
-:mod:`rlnotes.learn.td` play one episode at a time; here every (parameter, step size,
-run) is a row of one array and all rows are updated together. The episodes of a
-run are concatenated (:func:`concatenate`), so one loop over time serves all rows
-however long their walks are; the updates are those of the online algorithms in
-the same order, and the tests check them against
-:func:`rlnotes.learn.td.n_step_td_prediction` and
-:func:`rlnotes.learn.td.td_lambda_prediction` on the same walks.
+(:mod:`rlnotes.experiments.traces` draws them). Every (parameter, step size, run)
+is a row of one array and all rows are updated together by the TD core of
+:mod:`rlnotes.learn.td` (:func:`rlnotes.learn.td.n_step_updates`,
+:func:`rlnotes.learn.td.trace_updates`), whose one-setting case the prediction
+functions there are. The episodes of a run are concatenated (:func:`concatenate`),
+so one loop over time serves all rows however long their walks are. The offline
+lambda-return algorithm (:func:`lambda_return_runs`, the forward view) is here only.
 
 :func:`episode_traces` records SARSA(lambda)'s eligibility traces at the end of
 one episode, for drawing them on a grid.
@@ -17,12 +16,12 @@ one episode, for drawing them on a grid.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from .. import _checks
+from ._episodes import Concatenated, concatenate_episodes
 from .agents import state_key
+from .td import n_step_updates, trace_updates
 
 __all__ = [
     "Concatenated",
@@ -55,32 +54,6 @@ def walk_episodes(runs: int, n_states: int = 19, seed=None) -> np.ndarray:
         path.append(s.copy())
 
 
-@dataclass(frozen=True)
-class Concatenated:
-    """The transitions of each run's episodes, one after the other.
-
-    ``s``, ``s1``, ``r`` are (runs, K) arrays, K the longest run's total number of
-    steps; ``episode`` the episode each step belongs to and ``t`` its time in that
-    episode, ``T`` (runs, episodes) the episode lengths. Steps after a run's last
-    episode are padding: ``s = s1 = pad`` (a state index past the walk's states)
-    and ``r = 0``, so an update there changes nothing that is read.
-    """
-
-    s: np.ndarray
-    s1: np.ndarray
-    r: np.ndarray
-    episode: np.ndarray
-    t: np.ndarray
-    T: np.ndarray
-    pad: int
-
-    @property
-    def last(self) -> np.ndarray:
-        """True at the last step of each episode (where a snapshot is taken)."""
-        nxt = np.concatenate([self.episode[:, 1:], np.full((len(self.s), 1), -1)], 1)
-        return (self.episode != nxt) & (self.episode >= 0)
-
-
 def concatenate(
     walks: list[np.ndarray], left_reward: float = -1.0, right_reward: float = 1.0
 ) -> Concatenated:
@@ -88,7 +61,9 @@ def concatenate(
 
     ``walks[i]`` is episode ``i`` of every run, a (runs, L + 1) array of states
     ``0 .. n + 1``; entering ``0`` pays ``left_reward``, entering ``n + 1``
-    ``right_reward``.
+    ``right_reward``. The result is a
+    :class:`rlnotes.learn._episodes.Concatenated` (padding ``n + 2``), as the
+    prediction functions of :mod:`rlnotes.learn.td` build from their episodes.
     """
     if len(walks) == 0:
         raise ValueError("walks is empty")
@@ -96,22 +71,13 @@ def concatenate(
     if any(w.ndim != 2 or w.shape[0] != runs for w in walks):
         raise ValueError("every walk must be a (runs, length) array, same runs")
     end = int(max(w.max() for w in walks))
-    pad = end + 1
-    T = np.array([np.argmax((w == 0) | (w == end), axis=1) for w in walks]).T
-    K = int(T.sum(axis=1).max())
-    s = np.full((runs, K), pad)
-    s1 = np.full((runs, K), pad)
-    episode = np.full((runs, K), -1)
-    t = np.zeros((runs, K), dtype=int)
-    for i in range(runs):
-        pieces = [w[i, : T[i, e] + 1] for e, w in enumerate(walks)]
-        k = int(T[i].sum())
-        s[i, :k] = np.concatenate([p[:-1] for p in pieces])
-        s1[i, :k] = np.concatenate([p[1:] for p in pieces])
-        episode[i, :k] = np.repeat(np.arange(len(walks)), T[i])
-        t[i, :k] = np.concatenate([np.arange(n) for n in T[i]])
-    r = np.where(s1 == 0, left_reward, 0.0) + np.where(s1 == end, right_reward, 0.0)
-    return Concatenated(s, s1, r, episode, t, T, pad)
+    episodes = []
+    for w in walks:
+        S, S1 = w[:, :-1].T, w[:, 1:].T
+        R = np.where(S1 == 0, left_reward, 0.0) + np.where(S1 == end, right_reward, 0.0)
+        length = np.argmax((w == 0) | (w == end), axis=1)
+        episodes.append((S, R, S1, length, np.ones(runs, dtype=bool)))
+    return concatenate_episodes(episodes, end + 1)
 
 
 def _params(name: str, values, low: float, high: float) -> np.ndarray:
@@ -134,68 +100,30 @@ def _pair(name: str, values, low, high, alpha) -> tuple[np.ndarray, np.ndarray]:
     return values.copy(), alpha.copy()
 
 
-class _Recorder:
-    """The estimates after each episode: ``H[g, run, episode]`` (g: a setting)."""
-
-    def __init__(self, data: Concatenated, settings: int):
-        runs, episodes = data.T.shape
-        self.H = np.zeros((settings, runs, episodes, data.pad + 1))
-        self.last = data.last.T  # (K, runs)
-        self.episode = data.episode.T
-
-    def __call__(self, V: np.ndarray, k: int) -> None:
-        done = np.flatnonzero(self.last[k])
-        if done.size:
-            self.H[:, done, self.episode[k, done]] = V[:, done]
-
-    def result(self, pad: int) -> np.ndarray:
-        return self.H[..., :pad]
-
-
 def n_step_sweep(data: Concatenated, n, alpha) -> np.ndarray:
     """n-step TD (S&B 7.1, gamma 1, ``V = 0`` at first) for many settings at once.
 
     Setting ``g`` replays every run of ``data`` with ``n[g]`` and ``alpha[g]`` (a
-    number applies to all settings). Returns the (settings, runs, episodes, S)
-    estimates after each episode; S counts the walk's states, ends included.
+    number applies to all settings), with :func:`rlnotes.learn.td.n_step_updates`,
+    the code of :func:`rlnotes.learn.td.n_step_td_prediction`. Returns the
+    (settings, runs, episodes, S) estimates after each episode; S counts the walk's
+    states, ends included.
     """
     n = np.atleast_1d(_checks.real_array("n", n))
     if np.any(n < 1) or np.any(n != np.round(n)):
         raise ValueError("n must be a positive integer (or an array of them)")
     n, alpha = _pair("n", n, 1, np.inf, alpha)
-    n = n.astype(int)[:, None]
-    alpha = alpha[:, None]
-    G_count, (runs, K) = len(alpha), data.s.shape
-    S = data.pad + 1
-    V = np.zeros((G_count, runs, S))
-    flat = V.reshape(G_count, runs * S)
-    offset = np.arange(runs) * S
-    record = _Recorder(data, G_count)
-    T_step = np.take_along_axis(data.T, np.maximum(data.episode, 0), axis=1).T
-    t_step, e_step = data.t.T, data.episode.T
-    csum = np.concatenate([np.zeros((runs, 1)), np.cumsum(data.r, 1)], axis=1).T
-    s_step = data.s.T
-    run = np.arange(runs)[None, :]
-    row = np.arange(G_count)[:, None]
-    for k in range(K):
-        live = e_step[k] >= 0
-        left = T_step[k] - t_step[k]  # steps to the episode's end
-        ahead = np.minimum(n, left)  # rewards in the return
-        G = csum[np.minimum(k + ahead, K), run] - csum[k]
-        boot = live & (n < left)
-        s_boot = s_step[np.minimum(k + n, K - 1), run]
-        G += np.where(boot, flat[row, offset + s_boot], 0.0)
-        i = offset + s_step[k]
-        flat[:, i] += np.where(live, alpha * (G - flat[:, i]), 0.0)
-        record(V, k)
-    return record.result(data.pad)
+    V, H = _start(data, len(alpha))
+    n_step_updates(data, n.astype(int), alpha, 1.0, V, H)
+    return H[..., : data.pad]
 
 
 def td_lambda_runs(data: Concatenated, lam, alpha, traces: str = "accumulating"):
     """Online TD(lambda), the backward view (S&B 12.2), for many settings at once.
 
-    As :func:`rlnotes.learn.td.td_lambda_prediction` with gamma 1 and ``V = 0`` at
-    first: each step ``delta = R + V(S') - V(S)``, the trace of ``S`` is incremented
+    :func:`rlnotes.learn.td.td_lambda_prediction`'s code
+    (:func:`rlnotes.learn.td.trace_updates`) with gamma 1 and ``V = 0`` at first:
+    each step ``delta = R + V(S') - V(S)``, the trace of ``S`` is incremented
     (``"accumulating"``) or set to 1 (``"replacing"``), ``V += alpha delta E``, and
     ``E *= lam``; traces start at 0 in each episode. Settings ``lam[g]``,
     ``alpha[g]`` and the result as in :func:`n_step_sweep`. A step size too large
@@ -206,24 +134,18 @@ def td_lambda_runs(data: Concatenated, lam, alpha, traces: str = "accumulating")
             f"traces must be 'accumulating' or 'replacing', got {traces!r}"
         )
     lam, alpha = _pair("lam", lam, 0.0, 1.0, alpha)
-    G_count, (runs, K) = len(alpha), data.s.shape
-    S = data.pad + 1
-    V = np.zeros((runs, S, G_count))  # settings last: the gathers copy whole rows
-    E = np.zeros((runs, S, G_count))
-    record = _Recorder(data, G_count)
-    run = np.arange(runs)
-    s_step, s1_step, r_step = data.s.T, data.s1.T, data.r.T
-    keep = ~data.last.T  # after an episode's last step its traces go to 0
-    accumulate = traces == "accumulating"
-    with np.errstate(over="ignore", invalid="ignore"):
-        for k in range(K):
-            s, s1 = s_step[k], s1_step[k]
-            delta = r_step[k][:, None] + V[run, s1] - V[run, s]  # (runs, settings)
-            E[run, s] = E[run, s] + 1.0 if accumulate else 1.0
-            V += (alpha * delta)[:, None, :] * E
-            E *= (keep[k][:, None] * lam)[:, None, :]
-            record(V.transpose(2, 0, 1), k)
-    return record.result(data.pad)
+    V, H = _start(data, len(alpha))
+    trace_updates(data, lam, alpha, 1.0, traces == "accumulating", V, H)
+    return H[..., : data.pad]
+
+
+def _start(data: Concatenated, settings: int) -> tuple[np.ndarray, np.ndarray]:
+    """``V = 0`` (settings, runs, pad + 2) and the history it fills, as
+    :func:`rlnotes.learn.td.n_step_updates` takes them."""
+    runs, episodes = data.T.shape
+    return np.zeros((settings, runs, data.pad + 2)), np.zeros(
+        (settings, runs, episodes, data.pad + 2)
+    )
 
 
 def lambda_return_runs(data: Concatenated, lam, alpha) -> np.ndarray:
