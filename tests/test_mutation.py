@@ -36,7 +36,7 @@ def test_report_counts_each_outcome_and_leaves_equivalents_out_of_the_score():
 
 def test_equivalent_list_names_mutants_of_the_configured_modules_with_reasons():
     equiv = mutation.equivalent()
-    assert len(equiv) >= 90
+    assert len(equiv) >= 85  # 92 less 6 of td's and _episodes' removed code
     assert {mutation.module_of(n) for n in equiv} <= set(mutation.modules())
     assert all(n.rpartition("__mutmut_")[2].isdigit() for n in equiv)
     assert all(": " in reason for reason in equiv.values())  # "change: reason"
