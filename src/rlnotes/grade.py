@@ -22,17 +22,18 @@ from .grading import (
     gambler,
     gridworld_env,
     mc_visits,
+    mountain_car,
     mrp_values,
     nstep_sarsa,
     policy_values,
     weighted_is,
+    windy_king,
 )
 from .grading.assignment import AGENTS, NEED, SEEDS, grade
 from .grading.behaviour import SAFE_EDGE
 from .grading.report import Criterion, Report
 from .grading.rules import CASES, SETTINGS, TOLERANCE
 from .grading.sandbox import Limits
-from .grading.windy_king import PROJECT as WINDY_KING
 
 __all__ = ["PROJECTS", "Criterion", "Report", "grade", "main"]
 
@@ -45,11 +46,12 @@ PROJECTS = {
         gridworld_env.PROJECT,
         gambler.PROJECT,
         mc_visits.PROJECT,
-        WINDY_KING,
+        windy_king.PROJECT,
         nstep_sarsa.PROJECT,
         bandit.PROJECT,
         weighted_is.PROJECT,
         dyna_q_plus.PROJECT,
+        mountain_car.PROJECT,
     ]
 }
 
