@@ -17,6 +17,7 @@ import sys
 
 from .grading import (
     bandit,
+    dyna_q_plus,
     functions,
     gambler,
     gridworld_env,
@@ -25,6 +26,7 @@ from .grading import (
     mrp_values,
     nstep_sarsa,
     policy_values,
+    weighted_is,
     windy_king,
 )
 from .grading.assignment import AGENTS, NEED, SEEDS, grade
@@ -47,6 +49,8 @@ PROJECTS = {
         windy_king.PROJECT,
         nstep_sarsa.PROJECT,
         bandit.PROJECT,
+        weighted_is.PROJECT,
+        dyna_q_plus.PROJECT,
         mountain_car.PROJECT,
     ]
 }
