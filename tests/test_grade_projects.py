@@ -160,6 +160,10 @@ EXPECTED = {
             "after the end": "to the exit: step after the episode ended returned, "
             "expected a RuntimeError",
         }),
+        "step_count_kept.py": (False, {
+            "time limit": "5 x left, a second episode after reset: [object 3] "
+            "step(3): RuntimeError: the episode has ended: call reset()",
+        }),
         "hangs.py": (False, {
             "runs": "spaces, reset(seed=0), step(0): no answer within 3 s",
         }),

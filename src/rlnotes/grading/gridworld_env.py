@@ -31,6 +31,7 @@ Criteria (:func:`criteria`):
   ``benchmarks/grade_gridworld_env.py``);
 - *time limit*: ``truncated`` (and not ``terminated``) exactly at step
   ``max_steps``; an exit entered earlier is ``terminated``, not ``truncated``;
+  the same in a second episode of the instance (``reset`` restarts the count);
 - *after the end*: ``step`` after ``terminated`` or ``truncated`` raises
   ``RuntimeError`` until the next ``reset``;
 - *seeding*: ``reset(seed=k)`` makes the episode reproducible, in the same
@@ -316,17 +317,7 @@ def _time_limit_and_end(objects) -> tuple[list[str], list[str]]:
             limit.append(str(err))
             end.append(f"{what}: not checked, the episode did not run")
             continue
-        for k, ((_, _, term, trunc), (want_term, want_trunc)) in enumerate(
-            zip(steps, flags, strict=True)
-        ):
-            if term != want_term or want_trunc is not None and trunc != want_trunc:
-                limit.append(
-                    f"{what}: step {k + 1} returned terminated={term}, "
-                    f"truncated={trunc}, expected terminated={want_term}"
-                    + ("" if want_trunc is None else f", truncated={want_trunc}")
-                    + (" (a time limit is no terminal state)" if want_trunc else "")
-                )
-                break
+        limit += _flags(steps, flags, what)
         try:
             _values(objects, [(key, "step", [0])], what=f"{what}: one more step")
             end.append(f"{what}: step after the episode ended returned, expected a "
@@ -337,7 +328,29 @@ def _time_limit_and_end(objects) -> tuple[list[str], list[str]]:
                            "RuntimeError")  # fmt: skip
         except BadResult as err:
             end.append(f"{what}: step after the end: {err}")
+        # the same instance again: reset must restart the step count
+        again = f"{what}, a second episode after reset"
+        try:
+            limit += _flags(_episode(objects, key, actions, again), flags, again)
+        except (SubmissionError, BadResult) as err:
+            limit.append(f"{err}: is the step count reset?")
     return limit, end
+
+
+def _flags(steps, flags, what) -> list[str]:
+    """The message if the steps' (terminated, truncated) differ from ``flags``."""
+    for k, ((_, _, term, trunc), (want_term, want_trunc)) in enumerate(
+        zip(steps, flags, strict=True)
+    ):
+        if term != want_term or want_trunc is not None and trunc != want_trunc:
+            return [
+                f"{what}: step {k + 1} returned terminated={term}, "
+                f"truncated={trunc}, expected terminated={want_term}"
+                + ("" if want_trunc is None else f", truncated={want_trunc}")
+                + (" (a time limit is no terminal state)" if want_trunc else "")
+                + (": is the step count reset?" if "second" in what else "")
+            ]
+    return []
 
 
 def _seeding(objects) -> list[str]:
@@ -438,7 +451,8 @@ what it got):
                 the intended move within {_LOW:.1%} to {_HIGH:.1%}, of each side
                 within {_SIDE[0]:.1%} to {_SIDE[1]:.1%} ({WIDTH:g} sd)
   time limit    max_steps=5: truncated, not terminated, at step 5; an exit
-                reached at step 5 of 100: terminated, not truncated
+                reached at step 5 of 100: terminated, not truncated; the
+                same again in a second episode of the instance, after reset
   after the end step after terminated or truncated raises RuntimeError
   seeding       reset(seed=11) gives the same episode twice and in a second
                 instance; reset(seed=12) another
