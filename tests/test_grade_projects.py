@@ -107,6 +107,12 @@ EXPECTED = {
             "gamma < 1": "P is transposed",
             "gamma = 1": "not checked, see returns",
         }),
+        "pseudo_inverse.py": (False, {
+            "student MDP": "student MDP, uniform random policy, gamma=1: expected V "
+            "= [-1.3077, 2.6923, 7.3846, -2.3077, 0.0000], got [-2.6000",
+            "gamma = 1": "terminal case 1 (4 states, 2 actions, the last 1 terminal, "
+            "gamma=1): expected V = ",
+        }),
         "max_of_q.py": (False, {
             "student MDP": "got [6.0000, 8.0000, 10.0000, 6.0000, 0.0000] (off by "
             "8.3 at state FB, tolerance 8e-06): it is V(s) = max_a Q(s, a)",
