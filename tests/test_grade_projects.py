@@ -110,8 +110,8 @@ EXPECTED = {
         "pseudo_inverse.py": (False, {
             "student MDP": "student MDP, uniform random policy, gamma=1: expected V "
             "= [-1.3077, 2.6923, 7.3846, -2.3077, 0.0000], got [-2.6000",
-            "gamma = 1": "terminal case 1 (4 states, 2 actions, the last 1 terminal, "
-            "gamma=1): expected V = ",
+            "gamma = 1": "a terminal state's V is not 0: with gamma = 1 the "
+            "equations leave it free",
         }),
         "max_of_q.py": (False, {
             "student MDP": "got [6.0000, 8.0000, 10.0000, 6.0000, 0.0000] (off by "

@@ -21,7 +21,7 @@ The expected answer is the package's: ``V = rlnotes.mdp.dp.evaluate(mdp, pi)``,
   max |V|)``; a failure names the case, the expected and the returned values
   and the mistake it matches (:func:`mistakes`: gamma ignored, pi's most likely
   action instead of its mixture, P transposed, V as the max of Q, the reward of
-  the next state, sweeps stopped early);
+  the next state, sweeps stopped early, a terminal state not worth 0);
 - *advantage*: on the submission's own answer, ``sum_a pi(a|s) (Q(s, a) -
   V(s)) = 0`` in every state (the chapter's exercise on the advantage), within the same
   tolerance.
@@ -218,6 +218,11 @@ def mistakes(gamma: float) -> list[tuple[str, Callable]]:
 
 def _hint(V, P, R, gamma, pi, allowed, close) -> str:
     """What a wrong ``V`` matches, if it is a known mistake."""
+    terminal = _mdp(P, R, gamma, allowed).terminal
+    if gamma == 1 and terminal.any() and not close(V[terminal], 0.0):
+        return ("a terminal state's V is not 0: with gamma = 1 the equations leave "
+                "it free (I - P_pi is singular), so fix it to 0 and solve for the "
+                "others")  # fmt: skip
     for message, wrong in mistakes(gamma):
         other = wrong(P, R, gamma, pi, allowed)
         if other is not None and np.all(np.isfinite(other)) and close(V, other):
