@@ -392,6 +392,10 @@ EXPECTED = {
     "mountain-car": {
         "pure_python.py": (True, {}),
         "numpy_agent.py": (True, {}),
+        "ignores_epsilon.py": (False, {
+            "exploring": "predicts with one largest q(s, .) chose it (100%; uniform: "
+            "1/3, at most 80%): is epsilon used?",
+        }),
         "uses_package.py": (False, {
             "own code": "the file uses rlnotes",
         }),

@@ -25,6 +25,11 @@ Criteria (:func:`criteria`):
   the ``w`` it read before (:func:`step`), on the submission's own ``tiles(s)``.
   A failure names the step, the expected and the returned ``q(s, a)`` and the
   mistake every wrong step matches (:data:`MISTAKES`).
+- *exploring*: in the scripted steps at epsilon 1, of the ``predict`` calls where
+  one action has the largest ``q``, at most :data:`MAX_GREEDY` may choose it
+  (uniform draws choose it a third of the time; an agent that ignores epsilon,
+  always). With ``n >= MIN_EXPLORED`` such calls a uniform agent exceeds the
+  bound with probability below 1e-9 (binomial, n = 40: 2e-10).
 - *goal*, *steps* (behaviour): :data:`RUNS` agents with 8 tilings of 8 x 8 tiles,
   alpha 0.5, epsilon 0, gamma 1 on gymnasium's ``MountainCar-v0`` (cut at
   :data:`LIMIT` steps), kept in the grader: every run must reach the goal within
@@ -86,6 +91,9 @@ TARGET = (
 )
 EPISODIC = (("2-d", 0.2, 1.0, 1.0), ("1-d", 0.5, 0.5, 1.0))
 GREEDY = (("2-d", 0.5, 1.0, 0.0), ("1-d", 0.5, 0.9, 0.0))
+#: *exploring*: at epsilon 1, at most MAX_GREEDY of the predicts with one largest
+#: q may choose it (uniform: 1/3), over at least MIN_EXPLORED such predicts.
+MAX_GREEDY, MIN_EXPLORED = 0.8, 40
 #: Steps of a scripted episode without an end; episodes of the other checks.
 LONG, SHORT_EPISODES, ONE_STEP_EPISODES = 30, 8, 15
 #: The behaviour task: runs, episodes, the time limit of an episode.
@@ -343,6 +351,16 @@ class _Found:
 
     update: str = ""
     greedy: str = ""
+    #: epsilon 1: (predicts of a greedy action, predicts with one largest q)
+    explored: tuple[int, int] = (0, 0)
+
+
+def _argmax(w, T) -> int | None:
+    """The one action of the largest ``q(s, .)`` on the tiles ``T``; None: a tie."""
+    q = np.sort(w[:, T].sum(axis=1))
+    if q[-1] - q[-2] <= TOLERANCE * (1 + abs(q[-1])):
+        return None
+    return int(w[:, T].sum(axis=1).argmax())
 
 
 def _check(objects, setting, kind, rng, index) -> _Found:
@@ -351,6 +369,13 @@ def _check(objects, setting, kind, rng, index) -> _Found:
     args, what = _agent(name, alpha, discount, epsilon, index)
     plan = _plan(rng, c, kind)
     bad, kinds, greedy = [], [], ""
+    explored = [0, 0]
+
+    def count(a, *ws):  # epsilon 1: was a the one greedy action of every w?
+        best = {_argmax(x, tiles[tuple(s)]) for x in ws}
+        if epsilon == 1 and len(best) == 1 and None not in best:
+            explored[0] += a in best
+            explored[1] += 1
     try:
         key = objects.new(*args, seed=index, what=what)
         w = _weights(objects.invoke([(key, "w", None)], what=f"{what}: w")[0], c, what)
@@ -367,6 +392,7 @@ def _check(objects, setting, kind, rng, index) -> _Found:
         for e, (s, episode) in enumerate(plan):
             out = objects.invoke([(key, "predict", [s])], what=f"{what}: predict")
             a = _action(out[0], what)
+            count(a, w)
             if epsilon == 0:
                 greedy = greedy or _not_greedy(w, tiles[tuple(s)], s, a, what)
             for r, s1, t in episode:
@@ -406,17 +432,18 @@ def _check(objects, setting, kind, rng, index) -> _Found:
                     greedy = _not_greedy(w, T1, s1, a1, what) and _not_greedy(
                         got, T1, s1, a1, what
                     )
-                w = got
+                before, w = w, got
                 if not t:
                     s, a = s1, a1
+                    count(a, before, w)  # A' from the w before the update or after
     except (SubmissionError, BadResult) as err:
         return _Found(str(err), greedy)
     if not bad:
-        return _Found("", greedy)
+        return _Found("", greedy, tuple(explored))
     common = set.intersection(*kinds)
     hint = next((MISTAKES[m] for m in MISTAKES if m in common), "")
     more = f" ({len(bad)} of {n} steps are wrong)" if len(bad) > 1 else ""
-    return _Found(bad[0] + more + (f": {hint}" if hint else ""), greedy)
+    return _Found(bad[0] + more + (f": {hint}" if hint else ""), greedy, tuple(explored))
 
 
 @dataclass(frozen=True)
@@ -519,6 +546,7 @@ def rule_criteria(objects) -> Iterator[Outcome]:
         "outside it, at low): tiles(s) numbered as the chapter's TileCoder",
     )
     index = len(CODERS)
+    explored = [0, 0]
     for name, settings, kind, detail in (
         ("terminal rule", TERMINAL, "terminal",
          f"{ONE_STEP_EPISODES} one-step episodes each: target r"),
@@ -530,10 +558,13 @@ def rule_criteria(objects) -> Iterator[Outcome]:
         ("greedy", GREEDY, "short", "epsilon 0: predict(s) is an action of the "
          "largest q(s, .)"),
     ):  # fmt: skip
+        if name == "greedy":
+            yield _exploring(explored)
         failed = []
         for setting in settings:
             index += 1
             found = _check(objects, setting, kind, rng, index)
+            explored = [x + y for x, y in zip(explored, found.explored, strict=True)]
             if name == "greedy":
                 failed += [found.greedy] if found.greedy else []
             elif found.update:
@@ -550,6 +581,24 @@ def rule_criteria(objects) -> Iterator[Outcome]:
             + ("chose greedy actions" if name == "greedy" else "match after every step")
             + f"; {detail}{settings_text}",
         )
+
+
+def _exploring(explored) -> Outcome:
+    """*exploring*: at epsilon 1 the pooled share of greedy predicts, ~1/3."""
+    greedy, counted = explored
+    if counted < MIN_EXPLORED:
+        return Outcome("exploring", False, f"not measured: only {counted} predicts "
+                       "at epsilon 1 had one largest q (see the criteria above)")  # fmt: skip
+    share = greedy / counted
+    ok = share <= MAX_GREEDY
+    return Outcome(
+        "exploring",
+        ok,
+        f"epsilon 1: {greedy} of {counted} predicts with one largest q(s, .) chose "
+        f"it ({share:.0%}; uniform: 1/{N_ACTIONS}, at most {MAX_GREEDY:.0%})"
+        + ("" if ok else ": is epsilon used? with probability epsilon predict draws "
+           "an action uniformly"),
+    )
 
 
 def behaviour_criteria(objects) -> Iterator[Outcome]:
@@ -632,6 +681,9 @@ mistake it matches):
                  (scripted: {N_ACTIONS} actions, epsilon 1, random states and rewards;
                  after every learn w within {TOLERANCE:g} of one step of the rule
                  from the w read before, on the active tiles your tiles(s) returns)
+  exploring      in those scripted steps (epsilon 1), of the predicts where one
+                 action has the largest q(s, .), at most {MAX_GREEDY:.0%} choose it
+                 (uniform: 1/{N_ACTIONS})
   greedy         {len(GREEDY)} agents, epsilon 0: every predict(s) is an action of the
                  largest q(s, .)
   goal           {RUNS} runs on gymnasium's MountainCar-v0, at most {LIMIT} steps
