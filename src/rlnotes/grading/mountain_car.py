@@ -376,6 +376,7 @@ def _check(objects, setting, kind, rng, index) -> _Found:
         if epsilon == 1 and len(best) == 1 and None not in best:
             explored[0] += a in best
             explored[1] += 1
+
     try:
         key = objects.new(*args, seed=index, what=what)
         w = _weights(objects.invoke([(key, "w", None)], what=f"{what}: w")[0], c, what)
@@ -443,7 +444,9 @@ def _check(objects, setting, kind, rng, index) -> _Found:
     common = set.intersection(*kinds)
     hint = next((MISTAKES[m] for m in MISTAKES if m in common), "")
     more = f" ({len(bad)} of {n} steps are wrong)" if len(bad) > 1 else ""
-    return _Found(bad[0] + more + (f": {hint}" if hint else ""), greedy, tuple(explored))
+    return _Found(
+        bad[0] + more + (f": {hint}" if hint else ""), greedy, tuple(explored)
+    )
 
 
 @dataclass(frozen=True)
@@ -587,8 +590,12 @@ def _exploring(explored) -> Outcome:
     """*exploring*: at epsilon 1 the pooled share of greedy predicts, ~1/3."""
     greedy, counted = explored
     if counted < MIN_EXPLORED:
-        return Outcome("exploring", False, f"not measured: only {counted} predicts "
-                       "at epsilon 1 had one largest q (see the criteria above)")  # fmt: skip
+        return Outcome(
+            "exploring",
+            False,
+            f"not measured: only {counted} predicts at epsilon 1 had one largest q "
+            "(see the criteria above)",
+        )
     share = greedy / counted
     ok = share <= MAX_GREEDY
     return Outcome(
@@ -596,8 +603,12 @@ def _exploring(explored) -> Outcome:
         ok,
         f"epsilon 1: {greedy} of {counted} predicts with one largest q(s, .) chose "
         f"it ({share:.0%}; uniform: 1/{N_ACTIONS}, at most {MAX_GREEDY:.0%})"
-        + ("" if ok else ": is epsilon used? with probability epsilon predict draws "
-           "an action uniformly"),
+        + (
+            ""
+            if ok
+            else ": is epsilon used? with probability epsilon predict draws "
+            "an action uniformly"
+        ),
     )
 
 

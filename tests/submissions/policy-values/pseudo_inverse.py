@@ -1,4 +1,5 @@
 """Wrong: gamma = 1 makes I - P_pi singular, so it takes the pseudo-inverse."""
+
 import numpy as np
 
 
