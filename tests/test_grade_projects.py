@@ -336,6 +336,12 @@ EXPECTED = {
         }),
     },
     "windy-king": {
+        "wind_first.py": (False, {
+            "four moves": "windy_model(4, False): 14 of 280 (s, a) differ; state (0, 3)"
+            ", action down: expected {(0, 3): 1}, got {(1, 3): 1}",
+            "optimal length": "windy_model(8, True): the optimal episode length on "
+            "your model is 11.4787 steps, expected 11.8198",
+        }),
         "loops.py": (True, {}),
         "numpy_model.py": (True, {}),
         "uses_package.py": (False, {
