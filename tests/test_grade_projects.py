@@ -109,6 +109,12 @@ EXPECTED = {
             "gamma < 1": "P is transposed",
             "gamma = 1": "not checked, see returns",
         }),
+        "pseudo_inverse.py": (False, {
+            "student MDP": "student MDP, uniform random policy, gamma=1: expected V "
+            "= [-1.3077, 2.6923, 7.3846, -2.3077, 0.0000], got [-2.6000",
+            "gamma = 1": "a terminal state's V is not 0: with gamma = 1 the "
+            "equations leave it free",
+        }),
         "max_of_q.py": (False, {
             "student MDP": "got [6.0000, 8.0000, 10.0000, 6.0000, 0.0000] (off by "
             "8.3 at state FB, tolerance 8e-06): it is V(s) = max_a Q(s, a)",
@@ -161,6 +167,10 @@ EXPECTED = {
         "steps_after_end.py": (False, {
             "after the end": "to the exit: step after the episode ended returned, "
             "expected a RuntimeError",
+        }),
+        "step_count_kept.py": (False, {
+            "time limit": "5 x left, a second episode after reset: [object 3] "
+            "step(3): RuntimeError: the episode has ended: call reset()",
         }),
         "hangs.py": (False, {
             "runs": "spaces, reset(seed=0), step(0): no answer within 3 s",
@@ -415,6 +425,12 @@ EXPECTED = {
         }),
     },
     "windy-king": {
+        "wind_first.py": (False, {
+            "four moves": "windy_model(4, False): 14 of 280 (s, a) differ; state (0, 3)"
+            ", action down: expected {(0, 3): 1}, got {(1, 3): 1}",
+            "optimal length": "windy_model(8, True): the optimal episode length on "
+            "your model is 11.4787 steps, expected 11.8198",
+        }),
         "loops.py": (True, {}),
         "numpy_model.py": (True, {}),
         "uses_package.py": (False, {
@@ -471,6 +487,10 @@ EXPECTED = {
     "mountain-car": {
         "pure_python.py": (True, {}),
         "numpy_agent.py": (True, {}),
+        "ignores_epsilon.py": (False, {
+            "exploring": "predicts with one largest q(s, .) chose it (100%; uniform: "
+            "1/3, at most 80%): is epsilon used?",
+        }),
         "uses_package.py": (False, {
             "own code": "the file uses rlnotes",
         }),
