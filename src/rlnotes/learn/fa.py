@@ -27,7 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _checks
+from ._episodes import concatenate_episodes
 from .control import greedy
+from .td import n_step_updates
 
 __all__ = [
     "BAIRD_W0",
@@ -378,9 +380,12 @@ def n_step_td_sweep(
     (20 groups) on the 1000-state walk; the RMS error over the 1000 states after
     each episode, averaged over the first ``episodes`` episodes and the ``runs``.
 
-    Every ``n`` and ``alpha`` sees the same walks; all alphas and runs step at once.
-    With gamma 1 and the only reward at the end, the n-step return is
-    ``w_{g(S_{t+n})}``, or the final reward if the episode ends first.
+    With one group per state this would be tabular n-step TD, and with aggregation
+    it is tabular n-step TD on the groups: the walks, read as episodes of the
+    groups, go through td's n-step core (:func:`rlnotes.learn.td.n_step_updates`),
+    every ``(n, alpha)`` one setting on the same walks. With gamma 1 and the only
+    reward at the end, the n-step return is ``w_{g(S_{t+n})}``, or the final
+    reward if the episode ends first.
     ``v_true`` is the (1002,) exact value function. Returns (len(ns), len(alphas)).
 
     >>> import rlnotes as rl
@@ -400,31 +405,37 @@ def n_step_td_sweep(
     paths, T = walk_paths(runs * episodes, rng)
     final = np.where(paths[np.arange(runs * episodes), T] == 0, -1.0, 1.0)
     inner = (paths >= 1) & (paths <= WALK_STATES)
-    gpath = np.where(inner, (paths - 1) // width, groups)  # terminal: dummy group
+    gpath = np.where(inner, (paths - 1) // width, groups)  # terminal: group `groups`
     gpath = gpath.reshape(runs, episodes, -1)
     T, final = T.reshape(runs, episodes), final.reshape(runs, episodes)
-    L = gpath.shape[2] - 1  # column L is terminal in every episode
+    # The walks as episodes of the groups, each ending in a terminal state with its
+    # final reward; H keeps every setting's w after each episode.
+    t = np.arange(gpath.shape[2] - 1)[:, None]
+    ends = np.ones(runs, dtype=bool)
+    data = concatenate_episodes(
+        [
+            (g.T[:-1], np.where(t == T_e - 1, f_e, 0.0), g.T[1:], T_e, ends)
+            for g, T_e, f_e in zip(gpath.transpose(1, 0, 2), T.T, final.T, strict=True)
+        ],
+        pad=groups,
+    )
+    settings = len(ns) * alphas.size
+    H = np.zeros((settings, runs, episodes, groups + 2))
+    n_step_updates(
+        data,
+        np.repeat(ns, alphas.size),
+        np.tile(alphas, len(ns)),
+        1.0,
+        np.zeros((settings, runs, groups + 2)),
+        H,
+    )
     v_groups = v.reshape(groups, width)
     n_g, s1, s2 = width, v_groups.sum(axis=1), (v_groups**2).sum(axis=1)
-    rows = np.arange(runs)
-    out = np.zeros((len(ns), alphas.size))
-    for i, n in enumerate(ns):
-        w = np.zeros((alphas.size, runs, groups + 1))
-        total = np.zeros((alphas.size, runs))
-        for e in range(episodes):
-            g_e, T_e, f_e = gpath[:, e], T[:, e], final[:, e]
-            for tau in range(int(T_e.max())):
-                live = tau < T_e
-                g = g_e[:, tau]
-                ahead = g_e[:, min(tau + n, L)]
-                end = tau + n >= T_e
-                target = np.where(end, f_e, w[:, rows, ahead])
-                w[:, rows, g] += alphas[:, None] * (target - w[:, rows, g]) * live
-            wg = w[..., :groups]
-            sq = (n_g * wg**2 - 2 * wg * s1 + s2).sum(axis=-1) / WALK_STATES
-            total += np.sqrt(np.maximum(sq, 0.0))
-        out[i] = total.mean(axis=1) / episodes
-    return out
+    wg = H[..., :groups]
+    sq = (n_g * wg**2 - 2 * wg * s1 + s2).sum(axis=-1) / WALK_STATES
+    rms = np.sqrt(np.maximum(sq, 0.0))  # (settings, runs, episodes)
+    total = sum(rms[:, :, e] for e in range(episodes))  # in episode order
+    return (total.mean(axis=1) / episodes).reshape(len(ns), alphas.size)
 
 
 # --- Mountain Car (Figures 10.1 and 10.2) ---------------------------------------------
