@@ -47,7 +47,7 @@ import numpy as np
 
 from ..envs.examples import shortcut_maze
 from ..learn.planning import greedy_path_length
-from .functions import BadResult, Outcome, Project, outcome, vector
+from .functions import BadResult, Outcome, Project, action, outcome, q_table, vector
 from .sandbox import SubmissionError
 
 __all__ = [
@@ -207,16 +207,6 @@ def untried_value(k, tried, kappa, discount, mistake=None) -> float:
     return max(b / (1 - discount), b + discount * tried)
 
 
-def _q(value, shape) -> np.ndarray:
-    try:
-        q = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise BadResult(f"Q is {value!r:.60}, not {shape[0]} rows of numbers") from None
-    if q.shape != shape:
-        raise BadResult(f"Q has shape {q.shape}, expected {shape}")
-    return q
-
-
 def _close(x, y) -> bool:
     return bool(np.allclose(x, y, rtol=TOLERANCE, atol=TOLERANCE))
 
@@ -224,7 +214,7 @@ def _close(x, y) -> bool:
 def _new(objects, S, A, lr, discount, epsilon, n, kappa, seed):
     what = f"DynaQPlus({S}, {A}, {lr:g}, {discount:g}, {epsilon:g}, {n}, {kappa:g})"
     key = objects.new(S, A, lr, discount, epsilon, n, kappa, seed=seed, what=what)
-    q0 = _q(objects.invoke([(key, "Q", None)], what=f"{what}: Q")[0], (S, A))
+    q0 = q_table(objects.invoke([(key, "Q", None)], what=f"{what}: Q")[0], (S, A))
     if np.any(q0 != 0):
         raise BadResult(f"{what}: Q = {vector(q0)} at the start, expected zeros")
     return key, what
@@ -234,7 +224,7 @@ def _learn_q(objects, key, what, step, shape):
     out = objects.invoke(
         [(key, "learn", list(step)), (key, "Q", None)], what=f"{what}: learn, Q"
     )
-    return _q(out[-1], shape)
+    return q_table(out[-1], shape)
 
 
 def _step_text(step) -> str:
@@ -403,12 +393,6 @@ def _tables():
     return out, r0 * cols + c0, mazes, cols
 
 
-def _action(a, what) -> int:
-    if isinstance(a, bool) or not isinstance(a, int) or not 0 <= a < 4:
-        raise BadResult(f"{what}: predict returned {a!r}, not an action 0..3")
-    return a
-
-
 def shortcut(objects, seed: int = SEED, runs: int = RUNS) -> dict[str, list[int]]:
     """``{"goals": [...], "paths": [...]}``: per run, the goals reached in the last
     :data:`WINDOW` steps and the greedy path length in the changed maze at the end.
@@ -446,7 +430,7 @@ def shortcut(objects, seed: int = SEED, runs: int = RUNS) -> dict[str, list[int]
         )
         learn = []
         for i, a in enumerate(out[-runs:]):
-            s, a = state[i], _action(a, what)
+            s, a = state[i], action(a, 4, what)
             s1, r, t = int(nxt[s, a]), float(rew[s, a]), bool(term[nxt[s, a]])
             learn.append((keys[i], "learn", [s, a, r, s1, t]))
             goals[i] += t and step >= STEPS - WINDOW
@@ -456,7 +440,8 @@ def shortcut(objects, seed: int = SEED, runs: int = RUNS) -> dict[str, list[int]
     rows = [r * cols + c for r, c in after.states]
     paths = []
     for key in keys:
-        Q = _q(objects.invoke([(key, "Q", None)], what="shortcut maze: Q")[0], (S, 4))
+        Q = objects.invoke([(key, "Q", None)], what="shortcut maze: Q")[0]
+        Q = q_table(Q, (S, 4))
         paths.append(greedy_path_length(Q[rows], after))
     return {"goals": goals, "paths": paths}
 

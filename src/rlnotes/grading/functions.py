@@ -33,9 +33,11 @@ __all__ = [
     "Objects",
     "Outcome",
     "Project",
+    "action",
     "answer_vector",
     "grade",
     "outcome",
+    "q_table",
     "vector",
 ]
 
@@ -213,6 +215,36 @@ def outcome(name: str, failed: list[str], detail: str) -> Outcome:
     if len(failed) > 3:
         notes += (f"... and {len(failed) - 3} more",)
     return Outcome(name, not failed, detail, notes)
+
+
+def action(a, n_actions: int, what: str) -> int:
+    """``a``, an action ``predict`` returned, if it is an int in 0..n_actions-1;
+    else :class:`BadResult` naming ``what``.
+
+    >>> action(2, 3, "step 1")
+    2
+    >>> action(3.0, 3, "step 1")
+    Traceback (most recent call last):
+    ...
+    rlnotes.grading.functions.BadResult: step 1: predict returned 3.0, not an actio...
+    """
+    if isinstance(a, bool) or not isinstance(a, int) or not 0 <= a < n_actions:
+        raise BadResult(
+            f"{what}: predict returned {a!r}, not an action 0..{n_actions - 1}"
+        )
+    return a
+
+
+def q_table(value, shape: tuple[int, int]) -> np.ndarray:
+    """A submission's ``Q`` as a float array of ``shape`` (states, actions); else
+    :class:`BadResult` saying what it is instead."""
+    try:
+        q = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise BadResult(f"Q is {value!r:.60}, not {shape[0]} rows of numbers") from None
+    if q.shape != shape:
+        raise BadResult(f"Q has shape {q.shape}, expected {shape}")
+    return q
 
 
 def vector(x, digits: int = 4, shown: int = 6) -> str:

@@ -46,7 +46,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..learn.fa import MOUNTAIN_CAR_HIGH, MOUNTAIN_CAR_LOW, TileCoder
-from .functions import BadResult, Outcome, Project, outcome, vector
+from .functions import BadResult, Outcome, Project, action, outcome, vector
 from .sandbox import Limits, SubmissionError
 
 __all__ = [
@@ -296,14 +296,6 @@ def _explanations(w, T, T1, a, r, t, a1, alpha, discount, got) -> set:
     return found
 
 
-def _action(a, what) -> int:
-    if isinstance(a, bool) or not isinstance(a, int) or not 0 <= a < N_ACTIONS:
-        raise BadResult(
-            f"{what}: predict returned {a!r}, not an action 0..{N_ACTIONS - 1}"
-        )
-    return a
-
-
 def _plan(rng, c: TileCoder, kind: str):
     """Episodes of ``(r, s1, t)`` and their start states, random in the box."""
     lengths = {
@@ -392,7 +384,7 @@ def _check(objects, setting, kind, rng, index) -> _Found:
         n = 0
         for e, (s, episode) in enumerate(plan):
             out = objects.invoke([(key, "predict", [s])], what=f"{what}: predict")
-            a = _action(out[0], what)
+            a = action(out[0], N_ACTIONS, what)
             count(a, w)
             if epsilon == 0:
                 greedy = greedy or _not_greedy(w, tiles[tuple(s)], s, a, what)
@@ -401,7 +393,7 @@ def _check(objects, setting, kind, rng, index) -> _Found:
                 calls += [] if t else [(key, "predict", [s1])]
                 calls += [(key, "w", None)]
                 out = objects.invoke(calls, what=f"{what}: learn, predict, w")
-                a1 = None if t else _action(out[1], what)
+                a1 = None if t else action(out[1], N_ACTIONS, what)
                 got = _weights(out[-1], c, what)
                 n += 1
                 T, T1 = tiles[tuple(s)], tiles[tuple(s1)]

@@ -31,7 +31,7 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from .functions import BadResult, Outcome, Project, outcome, vector
+from .functions import BadResult, Outcome, Project, action, outcome, q_table, vector
 from .sandbox import SubmissionError
 
 __all__ = [
@@ -149,24 +149,6 @@ def _hint(steps, n, lr, discount, got) -> str:
     return ""
 
 
-def _q(value) -> np.ndarray:
-    try:
-        q = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise BadResult(f"Q is {value!r:.60}, not {N_STATES} rows of numbers") from None
-    if q.shape != (N_STATES, N_ACTIONS):
-        raise BadResult(f"Q has shape {q.shape}, expected ({N_STATES}, {N_ACTIONS})")
-    return q
-
-
-def _action(a, what) -> int:
-    if isinstance(a, bool) or not isinstance(a, int) or not 0 <= a < N_ACTIONS:
-        raise BadResult(
-            f"{what}: predict returned {a!r}, not an action 0..{N_ACTIONS - 1}"
-        )
-    return a
-
-
 def _episode_plan(rng, kind: str) -> list[list[tuple[float, int, bool]]]:
     """Episodes of ``(r, s1, t)``: one long one without an end, or short ones."""
     if kind == "long":
@@ -200,13 +182,15 @@ def _check(objects, setting, kind, rng, index) -> str:
         key = objects.new(
             n, N_STATES, N_ACTIONS, lr, discount, 1.0, seed=index, what=what
         )
-        q0 = _q(objects.invoke([(key, "Q", None)], what=f"{what}: Q")[0])
+        q0 = objects.invoke([(key, "Q", None)], what=f"{what}: Q")[0]
+        q0 = q_table(q0, (N_STATES, N_ACTIONS))
         if np.any(q0 != 0):
             return f"{what}: Q = {vector(q0)} at the start, expected zeros"
         for e, episode in enumerate(plan):
             s = int(rng.integers(N_STATES))
-            a = _action(
+            a = action(
                 objects.invoke([(key, "predict", [s])], what=f"{what}: predict")[0],
+                N_ACTIONS,
                 what,
             )
             for r, s1, t in episode:
@@ -214,9 +198,9 @@ def _check(objects, setting, kind, rng, index) -> str:
                 calls += [] if t else [(key, "predict", [s1])]
                 calls += [(key, "Q", None)]
                 out = objects.invoke(calls, what=f"{what}: learn, predict, Q")
-                a1 = None if t else _action(out[1], what)
+                a1 = None if t else action(out[1], N_ACTIONS, what)
                 steps.append((s, a, r, s1, t, a1))
-                got.append(_q(out[-1]))
+                got.append(q_table(out[-1], (N_STATES, N_ACTIONS)))
                 want = replay(steps, n, lr, discount)[-1]
                 if not np.allclose(got[-1], want, rtol=TOLERANCE, atol=TOLERANCE):
                     hint = _hint(steps, n, lr, discount, got)
